@@ -17,9 +17,19 @@ import pytest
 pytest.importorskip("Basilisk", reason="Basilisk reference tests need bsk==2.12.1: pip install -e .[basilisk]")
 
 from dyncompare.attitude import relative_principal_angle  # noqa: E402
+from dyncompare.engines.mujoco.model import (  # noqa: E402
+    model_differences,
+    multibody_model,
+    multibody_spec,
+    panel_joint_name,
+    point_mass_model,
+    spec_to_xml,
+)
 from dyncompare.orbits import MU_EARTH, elements_to_rv  # noqa: E402
 from dyncompare.reference import basilisk as B  # noqa: E402
 from dyncompare.reference import basilisk_scenarios as S  # noqa: E402
+from dyncompare.reference import validation as V  # noqa: E402
+from dyncompare.scenarios import compare_orbit_multibody  # noqa: E402
 from dyncompare.spacecraft.description import HingedPanel, Hub, ReactionWheel, Spacecraft  # noqa: E402
 
 pytestmark = pytest.mark.basilisk
@@ -160,18 +170,20 @@ def test_mjcf_panel_and_wheel_frames_match_bsm_convention():
         S.multibody_spacecraft(True).panels
         + (HingedPanel("skew", 20.0, [5.0, 4.0, 3.0], 0.7, 10.0, 1.0, [0.1, 0.6, -0.2], skew, 0.3),),
     )
-    xml = B.mjcf_from_spacecraft(sc)
-    assert '<body name="panelP" pos="0.8 0.0 0.0" quat="0.0 0.0 0.0 1.0">' in xml
-    assert '<body name="panelM" pos="-0.8 0.0 0.0">' in xml
-    model = mujoco.MjModel.from_xml_string(xml)
+    model = mujoco.MjModel.from_xml_string(B.mjcf_from_spacecraft(sc))
+    body = lambda name: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)  # noqa: E731
+    np.testing.assert_array_equal(model.body_pos[body("panelP")], [0.8, 0.0, 0.0])
+    np.testing.assert_array_equal(model.body_quat[body("panelP")], [0.0, 0.0, 0.0, 1.0])  # 180 deg about z
+    np.testing.assert_array_equal(model.body_pos[body("panelM")], [-0.8, 0.0, 0.0])
+    np.testing.assert_array_equal(model.body_quat[body("panelM")], [1.0, 0.0, 0.0, 0.0])
     data = mujoco.MjData(model)
     thetas = [0.21, -0.4, 0.3]
     for p, th in zip(sc.panels, thetas):
-        data.qpos[model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, _name(p.name))]] = th
+        data.qpos[model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, panel_joint_name(p.name))]] = th
     mujoco.mj_kinematics(model, data)
     mujoco.mj_comPos(model, data)
     for p, th in zip(sc.panels, thetas):
-        bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, _name(p.name))
+        bid = body(p.name)
         np.testing.assert_allclose(data.xipos[bid], p.r_SB_B(th), atol=1e-13)
         # body frame = S: x_B = R x_S, i.e. R = [SB]^T
         np.testing.assert_allclose(data.xmat[bid].reshape(3, 3), p.dcm_SB(th).T, atol=1e-13)
@@ -181,9 +193,9 @@ def test_mjcf_panel_and_wheel_frames_match_bsm_convention():
         # inertia about the panel CoM in B axes
         R = data.ximat[bid].reshape(3, 3)
         np.testing.assert_allclose(R @ np.diag(model.body_inertia[bid]) @ R.T, p.inertia_S_B(th), atol=1e-12)
-    hub = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "hub")
+    hub = body("hub")
     np.testing.assert_allclose(data.xipos[hub], sc.hub.r_BcB_B, atol=1e-15)
-    wid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "w")
+    wid = body("w")
     R = data.ximat[wid].reshape(3, 3)
     np.testing.assert_allclose(R @ np.diag(model.body_inertia[wid]) @ R.T, sc.wheels[0].inertia_B, atol=1e-14)
     np.testing.assert_allclose(data.xaxis[model.body_jntadr[wid]], sc.wheels[0].spin_axis_B, atol=1e-15)
@@ -238,7 +250,45 @@ def test_free_floating_skewed_geometry_agrees_to_round_off():
     assert d["attitude"] < 1e-12 and d["omega"] < 1e-13 and d["wheels"] < 1e-12
     assert d["theta"] < 1e-12 and d["theta_dot"] < 1e-12
     assert d["r_C"] < 1e-12 and d["v_C"] < 1e-13
-    assert 'diaginertia="' in B.mjcf_from_spacecraft(sc)  # non-diagonal tensors: principal frame
+    # the principal frames of the non-diagonal tensors are ours (numpy eigh), bit for bit
+    mujoco = pytest.importorskip("mujoco")
+    assert model_differences(mujoco.MjModel.from_xml_string(B.mjcf_from_spacecraft(sc)), multibody_model(sc)) == []
+
+
+def _random_spacecraft(n):
+    rng = np.random.default_rng(2026)
+    out = []
+    for _ in range(n):
+        ps = V.random_parameter_set(rng)["scenarioCompareOrbitMultibody"]
+        out.append(compare_orbit_multibody.build_mujoco(True, **ps).engine.sc)
+    return out
+
+
+def test_mjscene_model_is_our_mujoco_model():
+    """MJScene is built from our MuJoCo engine's own spec: its MJCF compiles to a model
+    bit-identical to ours in every numeric array (defaults, randomized, a skewed
+    geometry, the point mass). MuJoCo's default 6-digit XML would not: on randomized
+    parameters it rounds masses, inertias, poses and springs (1e-8..1e-3 relative)."""
+    mujoco = pytest.importorskip("mujoco")
+    crafts = [S.multibody_spacecraft(False), S.multibody_spacecraft(True), *_random_spacecraft(3)]
+    for sc in crafts:
+        ours = multibody_model(sc)
+        xml = B.mjcf_from_spacecraft(sc)
+        assert model_differences(mujoco.MjModel.from_xml_string(xml), ours) == []
+        six = mujoco.MjModel.from_xml_string(spec_to_xml(multibody_spec(sc), full_precision=False))
+        assert model_differences(six, ours) != []  # at least body_iquat (the wheel frames)
+    for sc in crafts[2:]:
+        six = mujoco.MjModel.from_xml_string(spec_to_xml(multibody_spec(sc), full_precision=False))
+        rounded = {d.split(":")[0] for d in model_differences(six, multibody_model(sc))}
+        assert {"body_mass", "body_inertia", "jnt_stiffness"} <= rounded
+    mass, inertia = 1234.5678901234, [900.123456789, 800.98765432, 600.5]
+    xml = B.mjcf_point_mass(mass, inertia)
+    assert model_differences(mujoco.MjModel.from_xml_string(xml), point_mass_model(mass, inertia)) == []
+    # the names MJScene looks up are the engine's
+    m = mujoco.MjModel.from_xml_string(B.mjcf_from_spacecraft(crafts[1]))
+    for obj, name in ((mujoco.mjtObj.mjOBJ_JOINT, "hub_free"), (mujoco.mjtObj.mjOBJ_JOINT, "rw_x_spin"),
+                      (mujoco.mjtObj.mjOBJ_ACTUATOR, "rw_z_motor"), (mujoco.mjtObj.mjOBJ_JOINT, "panelP_hinge")):
+        assert mujoco.mj_name2id(m, obj, name) >= 0
 
 
 def test_wheel_torque_acts_from_t0_and_transverse_inertia_is_unused():
@@ -356,6 +406,3 @@ def _rotation(axis, angle):
     K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
     return (np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K).T
 
-
-def _name(name):
-    return name

@@ -7,10 +7,13 @@ never one of the two compared engines. This module builds, from one
 * Basilisk's back-substitution ``spacecraft.Spacecraft`` (:func:`run_spacecraft`), with
   balanced ``reactionWheelStateEffector`` wheels, one ``hingedRigidBodyStateEffector`` per
   panel, an optional ``extForceTorque`` torque and point-mass gravity;
-* Basilisk's MuJoCo scene ``MJScene`` (:func:`run_mjscene`) from an MJCF generated here
-  from the same description (:func:`mjcf_from_spacecraft`), with per-body ``NBodyGravity``
-  and the ``MJSystemCoM`` system centre of mass;
-* the point-mass orbit of scenarioCompareOrbit on ``MJScene`` (:func:`run_mjscene_point_mass`).
+* Basilisk's MuJoCo scene ``MJScene`` (:func:`run_mjscene`) from the MJCF of our own
+  MuJoCo engine's model (the ``MjSpec`` of :mod:`dyncompare.engines.mujoco.model`,
+  exported by :func:`mjcf_from_spacecraft`: one model, compiled bit-identically on both
+  sides, with the engine's names), with per-body ``NBodyGravity`` and the
+  ``MJSystemCoM`` system centre of mass;
+* the point-mass orbit of scenarioCompareOrbit on ``MJScene`` (:func:`run_mjscene_point_mass`,
+  MJCF of :func:`mjcf_point_mass`).
 
 Each is stepped by Basilisk's ``svIntegratorRK4`` with a task period of ``dt`` (integer
 nanoseconds, ``int(dt*1e9 + 0.5)`` as ``macros.sec2nano``), recording every
@@ -44,7 +47,6 @@ import ctypes
 import math
 import os
 import pickle
-import re
 import subprocess
 import sys
 import tempfile
@@ -77,7 +79,7 @@ except ImportError as _exc:  # pragma: no cover - exercised only without bsk
         f"libmujoco 3.11); import failed with: {_exc}"
     ) from _exc
 
-from ..attitude import dcm_to_quaternion, mrp_shadow
+from ..attitude import mrp_shadow
 from ..checks import gravitational_parameter as _mu
 from ..checks import vec3 as _vec
 from ..engines.base import Trajectory
@@ -113,6 +115,23 @@ else:
 
     _MJ_MODULES = (_bsk_mujoco, _MJSystemCoM)
 
+# our MuJoCo engine's model builders (the ``mujoco`` package keeps its libmujoco RTLD_LOCAL)
+import mujoco  # noqa: E402
+
+from ..engines.mujoco.model import (  # noqa: E402
+    HUB_BODY,
+    POINT_MASS_BODY,
+    model_differences,
+    multibody_model,
+    multibody_spec,
+    panel_joint_name,
+    point_mass_model,
+    point_mass_spec,
+    spec_to_xml,
+    wheel_joint_name,
+    wheel_motor_name,
+)
+
 __all__ = [
     "BASILISK_VERSION",
     "mjscene_in_process",
@@ -124,7 +143,6 @@ __all__ = [
     "mjcf_from_spacecraft",
     "mjcf_point_mass",
     "mjscene_initial_hub_state",
-    "mjscene_names",
     "run_mjscene",
     "run_mjscene_point_mass",
     "run_spacecraft",
@@ -537,144 +555,41 @@ def run_spacecraft(
 
 
 # --------------------------------------------------------------------------------------
-# MJCF from the description
+# MJCF: the specs of our MuJoCo engine, exported
 # --------------------------------------------------------------------------------------
 
 
-def _f(x: float) -> str:
-    """Shortest round-trip text of a float (MuJoCo parses it back exactly)."""
-    return repr(float(x))
-
-
-def _fs(values) -> str:
-    return " ".join(_f(x) for x in values)
-
-
-_NAME_OK = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-
-
-def mjscene_names(sc: Spacecraft) -> tuple[list[str], list[str]]:
-    """MJCF body/joint/actuator names of the wheels and panels of ``sc``.
-
-    A description name is used when it is a plain identifier and unique (e.g. ``rw_x``);
-    otherwise ``rw<i>`` / ``panel<i>``. ``hub`` is reserved for the hub.
-    """
-    used = {"hub", "world"}
-    out = []
-    for kind, items in (("rw", sc.wheels), ("panel", sc.panels)):
-        names = []
-        for i, item in enumerate(items):
-            name = str(item.name)
-            if not _NAME_OK.match(name) or name in used:
-                name = f"{kind}{i}"
-                while name in used:
-                    name += "_"
-            used.add(name)
-            names.append(name)
-        out.append(names)
-    return out[0], out[1]
-
-
-def _inertial_attrs(tensor: np.ndarray) -> str:
-    """MJCF ``<inertial>`` attributes of a symmetric tensor given in body axes.
-
-    Diagonal: ``fullinertia="ixx iyy izz 0 0 0"`` (what the reference scripts write).
-    Otherwise the principal frame is computed here (``numpy.linalg.eigh``) and written as
-    ``quat`` + ``diaginertia``: MuJoCo's own diagonalization of ``fullinertia`` is only
-    accurate to ~1e-8 relative (measured 1e-5 kg m^2 on a 400 kg m^2 tensor).
-    """
-    t = np.asarray(tensor, float)
-    if np.count_nonzero(t - np.diag(np.diag(t))) == 0:
-        return f'fullinertia="{_fs([t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2]])}"'
-    moments, V = np.linalg.eigh(0.5 * (t + t.T))
-    if np.linalg.det(V) < 0:
-        V[:, 2] = -V[:, 2]
-    # MuJoCo: x_body = R(quat) x_principal with R(quat) = V; dcm_to_quaternion(C) has R(q) = C^T
-    return f'quat="{_fs(dcm_to_quaternion(V.T))}" diaginertia="{_fs(moments)}"'
+def _mjcf(spec, model) -> str:
+    """MJCF text of ``spec`` for ``MJScene``, checked to compile to ``model`` bitwise."""
+    xml = spec_to_xml(spec)
+    diff = model_differences(mujoco.MjModel.from_xml_string(xml), model)
+    if diff:  # pragma: no cover - only if MuJoCo's XML writer loses digits again
+        raise RuntimeError(f"the exported MJCF compiles to a different model than our engine's: {diff}")
+    return xml
 
 
 def mjcf_from_spacecraft(sc: Spacecraft) -> str:
-    """The MJCF of ``sc`` for ``MJScene`` (physics.md section 7.1).
+    """The MJCF of ``sc`` for ``MJScene``: our MuJoCo engine's own spec
+    (:func:`~dyncompare.engines.mujoco.model.multibody_spec`, physics.md section 7.1)
+    written by :func:`~dyncompare.engines.mujoco.model.spec_to_xml`.
 
-    * hub: ``<freejoint/>``, inertial at ``r_BcB_B`` with the *core* inertia only;
-    * each wheel: a body at the hub origin with a ``hinge`` about its spin axis, its mass
-      (1e-6 kg by default) and its full tensor ``js g g^T + jt (I - g g^T)``, driven by a
-      ``<motor>`` (gear 1: ``ctrl`` is the motor torque [N m]);
-    * tensors: ``fullinertia`` when diagonal in B, else ``quat`` + ``diaginertia`` of the
-      principal frame (see :func:`_inertial_attrs`);
-    * each panel: a body at ``r_HB_B`` whose frame is the hinge frame H
-      (``quat`` = Euler parameters of ``dcm_HB``: ``"0 0 0 1"`` for ``diag(-1,-1,1)``, none
-      for the identity), ``hinge`` about local y with ``stiffness=k damping=c
-      springref=0``, inertial at local ``(-d, 0, 0)`` with ``fullinertia`` =
-      ``IPntS_S``. The panel frame at deflection q is then ``[SB] = M2(q)[HB]``, as in the
-      BSM hinged body.
-
-    Gravity off, contact and constraint disabled. Body order: hub, wheels, panels;
-    actuator order: wheels.
+    The text compiles to a model bit-identical to
+    :func:`~dyncompare.engines.mujoco.model.multibody_model` in every
+    numeric array (masses, inertias and their frames, body poses, joints, springs,
+    dampers, actuators); checked here on every call (``RuntimeError`` otherwise). Names
+    are the engine's: body ``hub`` (free joint ``hub_free``), each wheel's body, hinge
+    ``<wheel>_spin`` and motor ``<wheel>_motor``, each panel's body and hinge
+    ``<panel>_hinge``. ``MJScene`` adds the sites it needs itself (``<body>_com`` at each
+    body's CoM, ``<body>_origin``), so nothing is added to the spec.
     """
-    wheel_names, panel_names = mjscene_names(sc)
-    hub = sc.hub
-    lines = [
-        '<mujoco model="dyncompare">',
-        '  <option gravity="0 0 0">',
-        '    <flag contact="disable" constraint="disable"/>',
-        "  </option>",
-        "  <worldbody>",
-        '    <body name="hub">',
-        "      <freejoint/>",
-        f'      <inertial pos="{_fs(hub.r_BcB_B)}" mass="{_f(hub.mass)}" {_inertial_attrs(hub.inertia_Bc_B)}/>',
-    ]
-    for name, w in zip(wheel_names, sc.wheels):
-        lines += [
-            f'      <body name="{name}" pos="0 0 0">',
-            f'        <joint name="{name}" type="hinge" axis="{_fs(w.spin_axis_B)}"/>',
-            f'        <inertial pos="0 0 0" mass="{_f(w.mass)}" {_inertial_attrs(w.inertia_B)}/>',
-            "      </body>",
-        ]
-    for name, p in zip(panel_names, sc.panels):
-        quat = ""
-        if not np.array_equal(np.asarray(p.dcm_HB, float), np.eye(3)):
-            quat = f' quat="{_fs(dcm_to_quaternion(p.dcm_HB))}"'
-        Is = np.asarray(p.inertia_S, float)
-        lines += [
-            f'      <body name="{name}" pos="{_fs(p.r_HB_B)}"{quat}>',
-            f'        <joint name="{name}" type="hinge" axis="0 1 0" stiffness="{_f(p.k)}" '
-            f'damping="{_f(p.c)}" springref="0"/>',
-            f'        <inertial pos="{_f(-p.d)} 0 0" mass="{_f(p.mass)}" fullinertia="{_fs(Is)} 0 0 0"/>',
-            "      </body>",
-        ]
-    lines += ["    </body>", "  </worldbody>"]
-    if sc.wheels:
-        lines.append("  <actuator>")
-        lines += [f'    <motor name="{n}" joint="{n}"/>' for n in wheel_names]
-        lines.append("  </actuator>")
-    lines.append("</mujoco>")
-    return "\n".join(lines) + "\n"
+    return _mjcf(multibody_spec(sc), multibody_model(sc))
 
 
 def mjcf_point_mass(mass: float, inertia_diag) -> str:
-    """MJCF of scenarioCompareOrbit: one body ``sat`` on three slide joints x, y, z."""
-    mass = float(mass)
-    if not (math.isfinite(mass) and mass > 0):
-        raise ValueError(f"mass must be a finite number > 0 [kg], got {mass!r}")
-    inertia = _vec("inertia_diag", inertia_diag)
-    if np.any(inertia <= 0):
-        raise ValueError(f"inertia_diag must be > 0 [kg m^2], got {inertia_diag!r}")
-    return (
-        '<mujoco model="dyncompare_point_mass">\n'
-        '  <option gravity="0 0 0">\n'
-        '    <flag contact="disable" constraint="disable"/>\n'
-        "  </option>\n"
-        "  <worldbody>\n"
-        '    <body name="sat">\n'
-        '      <joint name="sat_x" axis="1 0 0" type="slide"/>\n'
-        '      <joint name="sat_y" axis="0 1 0" type="slide"/>\n'
-        '      <joint name="sat_z" axis="0 0 1" type="slide"/>\n'
-        f'      <inertial pos="0 0 0" mass="{_f(mass)}" diaginertia="{_fs(inertia)}"/>\n'
-        "    </body>\n"
-        "  </worldbody>\n"
-        "</mujoco>\n"
-    )
+    """MJCF of scenarioCompareOrbit for ``MJScene``: our engine's point-mass spec
+    (:func:`~dyncompare.engines.mujoco.model.point_mass_spec`: body ``body`` on slide
+    joints ``x``, ``y``, ``z``), checked as in :func:`mjcf_from_spacecraft`."""
+    return _mjcf(point_mass_spec(mass, inertia_diag), point_mass_model(mass, inertia_diag))
 
 
 def mjscene_initial_hub_state(sc: Spacecraft, r_CN_N0, v_CN_N0, omega0_B):
@@ -816,28 +731,27 @@ def build_mjscene(
     mu = _mu(mu)
     r_B0, v_B0, c_B = mjscene_initial_hub_state(sc, r_CN_N0, v_CN_N0, omega0_B)
     w0 = _vec("omega0_B", omega0_B)
-    wheel_names, panel_names = mjscene_names(sc)
     xml = mjcf_from_spacecraft(sc)
     if not mjscene_in_process():
         args = (sc, mu, r_CN_N0, v_CN_N0, omega0_B, dt, n_steps, record_every)
         return _IsolatedRun("basilisk_mjscene", grid.stop_ns, "build_mjscene", args, info={"mjcf": xml, "isolated": True})
-    mujoco, MJSystemCoM = _mujoco_modules()
+    bsk_mujoco, MJSystemCoM = _mujoco_modules()
 
     sim = _new_sim(grid)
     h: dict[str, Any] = {}
-    scene = mujoco.MJScene(xml)
+    scene = bsk_mujoco.MJScene(xml)
     scene.ModelTag = "mjscene"
     scene.extraEoMCall = True
     scene.highOrderAttitudeIntegration = True
     sim.AddModelToTask(_TASK, scene, 1)
     integrator = svIntegrators.svIntegratorRK4(scene)
     scene.setIntegrator(integrator)
-    hub = scene.getBody("hub")
+    hub = scene.getBody(HUB_BODY)
     h.update(scene=scene, integrator=integrator, hub=hub)
 
     motor_msgs = []
-    for name, w in zip(wheel_names, sc.wheels):
-        actuator = scene.getSingleActuator(name)
+    for w in sc.wheels:
+        actuator = scene.getSingleActuator(wheel_motor_name(w.name))
         msg = messaging.SingleActuatorMsg()
         msg.write(messaging.SingleActuatorMsgPayload(input=float(w.motor_torque)))
         actuator.actuatorInMsg.subscribeTo(msg)
@@ -866,8 +780,8 @@ def build_mjscene(
     ch_com = _channel(sim, com.comStatesOutMsg, grid, 0)
     ch_hub = _channel(sim, hub.getCenterOfMass().stateOutMsg, grid, 0)
     ch_origin = _channel(sim, hub.getOrigin().stateOutMsg, grid, 0)
-    wheel_joints = [scene.getBody(n).getScalarJoint(n) for n in wheel_names]
-    panel_joints = [scene.getBody(n).getScalarJoint(n) for n in panel_names]
+    wheel_joints = [scene.getBody(w.name).getScalarJoint(wheel_joint_name(w.name)) for w in sc.wheels]
+    panel_joints = [scene.getBody(p.name).getScalarJoint(panel_joint_name(p.name)) for p in sc.panels]
     ch_wheels = [_channel(sim, j.stateDotOutMsg, grid, 0) for j in wheel_joints]
     ch_theta = [_channel(sim, j.stateOutMsg, grid, 0) for j in panel_joints]
     ch_theta_dot = [_channel(sim, j.stateDotOutMsg, grid, 0) for j in panel_joints]
@@ -976,25 +890,25 @@ def build_mjscene_point_mass(
         return _IsolatedRun(
             "basilisk_mjscene", grid.stop_ns, "build_mjscene_point_mass", args, info={"mjcf": xml, "isolated": True}
         )
-    mujoco, _ = _mujoco_modules()
+    bsk_mujoco, _ = _mujoco_modules()
 
     sim = _new_sim(grid)
-    scene = mujoco.MJScene(xml)
+    scene = bsk_mujoco.MJScene(xml)
     scene.ModelTag = "mjscenePointMass"
     scene.extraEoMCall = True
     sim.AddModelToTask(_TASK, scene, 1)
     integrator = svIntegrators.svIntegratorRK4(scene)
     scene.setIntegrator(integrator)
-    sat = scene.getBody("sat")
-    h: dict[str, Any] = dict(scene=scene, integrator=integrator, sat=sat)
+    body = scene.getBody(POINT_MASS_BODY)
+    h: dict[str, Any] = dict(scene=scene, integrator=integrator, body=body)
     if mu > 0:
         grav_factory, earth = _earth(mu)
         h.update(grav_factory=grav_factory, earth=earth, gravity=grav_factory.addBodiesTo(scene))
-    ch = _channel(sim, sat.getCenterOfMass().stateOutMsg, grid, 0)
+    ch = _channel(sim, body.getCenterOfMass().stateOutMsg, grid, 0)
     h["channels"] = (ch,)
     sim.InitializeSimulation()
-    sat.setPosition([float(x) for x in r0])
-    sat.setVelocity([float(x) for x in v0])
+    body.setPosition([float(x) for x in r0])
+    body.setVelocity([float(x) for x in v0])
 
     def collect_one(run: BasiliskRun, final: bool) -> Trajectory:
         t_ns = ch.times(run.stop_ns, final)

@@ -10,6 +10,11 @@ Names (kept predictable for the engine and the tests):
 * multibody: body ``"hub"`` with free joint ``"hub_free"``; one body per wheel named after
   the wheel, hinge joint ``"<wheel>_spin"``, motor actuator ``"<wheel>_motor"``; one body
   per panel named after the panel, hinge joint ``"<panel>_hinge"``.
+
+The specs (:func:`point_mass_spec`, :func:`multibody_spec`) are what the models compile;
+:func:`spec_to_xml` exports one as MJCF text that compiles back to the bit-identical
+model (Basilisk's ``MJScene`` is built from that text, see
+:mod:`dyncompare.reference.basilisk`).
 """
 
 from __future__ import annotations
@@ -116,6 +121,27 @@ def _new_spec(model_name: str) -> mujoco.MjSpec:
     return spec
 
 
+def point_mass_spec(mass: float, inertia_diag) -> mujoco.MjSpec:
+    """The uncompiled spec of :func:`point_mass_model` (for inspection, export or extension).
+
+    Parameters and checks are those of :func:`point_mass_model`.
+    """
+    inertia_diag = np.asarray(inertia_diag, dtype=float)
+    if not (np.isfinite(mass) and mass > 0):
+        raise ValueError(f"mass must be finite and > 0 [kg], got {mass!r}")
+    if inertia_diag.shape != (3,) or not np.all(np.isfinite(inertia_diag) & (inertia_diag > 0)):
+        raise ValueError(f"inertia_diag must be 3 positive principal moments [kg m^2], got {inertia_diag!r}")
+    spec = _new_spec("point_mass")
+    body = spec.worldbody.add_body(name=POINT_MASS_BODY)
+    body.explicitinertial = True
+    body.mass = float(mass)
+    body.ipos = [0.0, 0.0, 0.0]
+    body.inertia = inertia_diag.tolist()
+    for name, axis in zip(POINT_MASS_JOINTS, np.eye(3)):
+        body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis.tolist())
+    return spec
+
+
 def point_mass_model(mass: float, inertia_diag) -> mujoco.MjModel:
     """One body on three orthogonal slide joints (scenarioCompareOrbit's MuJoCo side).
 
@@ -131,24 +157,11 @@ def point_mass_model(mass: float, inertia_diag) -> mujoco.MjModel:
     mujoco.MjModel
         ``qpos`` = position [m], ``qvel`` = velocity [m/s] of the body, world axes.
     """
-    inertia_diag = np.asarray(inertia_diag, dtype=float)
-    if not (np.isfinite(mass) and mass > 0):
-        raise ValueError(f"mass must be finite and > 0 [kg], got {mass!r}")
-    if inertia_diag.shape != (3,) or not np.all(inertia_diag > 0):
-        raise ValueError(f"inertia_diag must be 3 positive principal moments [kg m^2], got {inertia_diag!r}")
-    spec = _new_spec("point_mass")
-    body = spec.worldbody.add_body(name=POINT_MASS_BODY)
-    body.explicitinertial = True
-    body.mass = float(mass)
-    body.ipos = [0.0, 0.0, 0.0]
-    body.inertia = inertia_diag.tolist()
-    for name, axis in zip(POINT_MASS_JOINTS, np.eye(3)):
-        body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis.tolist())
-    return spec.compile()
+    return point_mass_spec(mass, inertia_diag).compile()
 
 
 def multibody_spec(sc: Spacecraft) -> mujoco.MjSpec:
-    """The uncompiled spec of :func:`multibody_model` (for inspection or extension)."""
+    """The uncompiled spec of :func:`multibody_model` (for inspection, export or extension)."""
     spec = _new_spec("multibody")
     hub = spec.worldbody.add_body(name=HUB_BODY)
     hub.add_freejoint(name=HUB_JOINT)
@@ -205,3 +218,96 @@ def multibody_model(sc: Spacecraft) -> mujoco.MjModel:
         Compiled model (names in the module docstring).
     """
     return multibody_spec(sc).compile()
+
+
+# --------------------------------------------------------------------------------------
+# export: MJCF text that compiles back to the same model
+# --------------------------------------------------------------------------------------
+
+#: decimal digits that make every double round-trip through text (``%.17g``)
+_ROUND_TRIP_DIGITS = 17
+
+def model_differences(a: mujoco.MjModel, b: mujoco.MjModel) -> list[str]:
+    """Where two compiled models differ: every numeric array of ``mjModel`` (masses,
+    inertias and their frames, body poses, joints, springs, dampers, actuators, sizes and
+    addresses, ...) compared bitwise (``numpy.array_equal``), and the options ``gravity``,
+    ``disableflags``, ``timestep``, ``integrator``.
+
+    Returns
+    -------
+    list of str
+        One entry per differing item (with its largest absolute difference); [] if none.
+    """
+    out = []
+    for name in dir(a):
+        x = getattr(a, name) if not name.startswith("_") else None
+        if not isinstance(x, np.ndarray) or x.dtype == object:
+            continue
+        y = np.asarray(getattr(b, name))
+        if x.shape != y.shape:
+            out.append(f"{name}: shape {x.shape} vs {y.shape}")
+        elif not np.array_equal(x, y):
+            out.append(f"{name}: max |diff| {np.abs(x.astype(float) - y.astype(float)).max():.3g}")
+    for name in ("gravity", "disableflags", "timestep", "integrator"):
+        if not np.array_equal(getattr(a.opt, name), getattr(b.opt, name)):
+            out.append(f"opt.{name}")
+    return out
+
+
+def _xml_precision_hook():
+    """``(get, set)`` of libmujoco's XML number precision, or None.
+
+    ``MjSpec.to_xml`` prints numbers with 6 significant digits (MuJoCo's default), which
+    rounds e.g. a mass of 537.28190... kg to 537.282 kg. libmujoco exports a thread-local
+    precision setting for its own tests (``_mjPRIVATE__get/set_xml_precision``, int
+    digits in MuJoCo 3.11, src/xml/xml_numeric_format.h); the Python bindings do not
+    expose it, so it is called through ``ctypes`` on the library the bindings already
+    hold (``RTLD_LOCAL``). None if the symbols are missing or the getter does not return
+    a digit count (another signature): then :func:`spec_to_xml` prints MuJoCo's default.
+    """
+    import ctypes
+
+    from .capi import mujoco_library_path
+
+    try:
+        lib = ctypes.CDLL(mujoco_library_path(), mode=ctypes.RTLD_LOCAL)
+        get, set_ = lib._mjPRIVATE__get_xml_precision, lib._mjPRIVATE__set_xml_precision
+    except (OSError, AttributeError):  # pragma: no cover - other MuJoCo builds
+        return None
+    get.restype, get.argtypes = ctypes.c_int, []
+    set_.restype, set_.argtypes = None, [ctypes.c_int]
+    if not 1 <= get() <= _ROUND_TRIP_DIGITS:  # pragma: no cover - a char* format in other versions
+        return None
+    return get, set_
+
+
+def spec_to_xml(spec: mujoco.MjSpec, full_precision: bool = True) -> str:
+    """MJCF text of ``spec`` (``MjSpec.to_xml`` of a copy), every double printed with 17
+    significant digits so that the text compiles back to the bit-identical model.
+
+    ``to_xml`` writes the *compiled* inertial of each body (``fullinertia`` becomes
+    principal moments ``diaginertia`` + ``quat``). With MuJoCo's default 6 digits the
+    text is a different model: measured on randomized spacecraft, up to 3e-4 kg in
+    ``body_mass``, 4e-4 kg m^2 in ``body_inertia``, 5e-7 in ``body_iquat`` / ``body_quat``
+    and 3e-4 N m/rad in ``jnt_stiffness``. With 17 digits every numeric array of the
+    compiled model is bit-identical (:func:`model_differences`; the Basilisk adapter
+    checks it on every export).
+
+    Parameters
+    ----------
+    spec : mujoco.MjSpec
+        Not modified (``to_xml`` compiles; a copy is written).
+    full_precision : bool
+        False: MuJoCo's default 6 digits (for comparison only).
+    """
+    copy = spec.copy()
+    hook = _xml_precision_hook() if full_precision else None
+    if hook is None:
+        return copy.to_xml()
+    get, set_ = hook
+    previous = get()
+    set_(_ROUND_TRIP_DIGITS)
+    try:
+        return copy.to_xml()
+    finally:
+        set_(previous)
