@@ -25,6 +25,15 @@ from ...attitude import skew
 from ...spacecraft.chain import HingedChain
 
 
+def _cross(a, b) -> np.ndarray:
+    """``a x b`` over the last axis (broadcasting); ``np.cross`` without its axis handling."""
+    a, b = np.asarray(a), np.asarray(b)
+    return np.stack(
+        [a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2], a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]],
+        axis=-1,
+    )
+
+
 @dataclass(frozen=True)
 class ChainKinematics:
     """Configuration and B-relative rates of every segment (arrays over segments, root first).
@@ -85,10 +94,8 @@ def chain_kinematics(chain: HingedChain, theta: np.ndarray, theta_dot: np.ndarra
     weights = (np.tril(np.full((n, n), 2.0 * d), -1) + np.diag(np.full(n, d))).astype(dtype)
     r_prime = weights @ (phi_dot[:, None] * s3)
     kappa = weights @ (phi_dot[:, None] ** 2 * s1)
-    P = np.zeros((n, n, 3), dtype)
-    for i in range(n):
-        for j in range(i + 1):
-            P[i, j] = np.cross(y_hat, r[i] - h[j])
+    outboard = np.tril(np.ones((n, n), dtype))  # [i, j] = 1 if segment i is outboard of joint j
+    P = _cross(y_hat, r[:, None, :] - h[None, :, :]) * outboard[:, :, None]
     I_S = np.diag(chain.inertia_S).astype(dtype)
     I_B = np.einsum("nki,kl,nlj->nij", SB, I_S, SB)
     return ChainKinematics(theta, theta_dot, phi_dot, SB, h, r, r_prime, kappa, P, I_B)
@@ -134,6 +141,7 @@ class HingedChainEffector:
         self.m = chain.mass
         self.y_hat = chain.hinge_axis_B
         self._cache = None
+        self._kin = None
 
     # ------------------------------------------------------------------ layout
     def state_names(self) -> list[str]:
@@ -149,7 +157,12 @@ class HingedChainEffector:
         return y[o : o + n], y[o + n : o + 2 * n]
 
     def kinematics(self, y: np.ndarray) -> ChainKinematics:
-        return chain_kinematics(self.chain, *self.split(y))
+        """:func:`chain_kinematics` of this chain's states in ``y`` (the last result is
+        reused while the states are unchanged: one derivative evaluation asks three times)."""
+        states = y[self.offset : self.offset + self.n_states]
+        if self._kin is None or self._kin[0].dtype != states.dtype or not np.array_equal(self._kin[0], states):
+            self._kin = (states.copy(), chain_kinematics(self.chain, *self.split(y)))
+        return self._kin[1]
 
     # ------------------------------------------------------------------ mass properties
     def mass_properties(self, y, omega):
@@ -160,15 +173,15 @@ class HingedChainEffector:
         m_tot = self.n * m
         r_c = kin.r.sum(axis=0) * m / m_tot
         r_c_prime = kin.r_prime.sum(axis=0) * m / m_tot
-        inertia = np.zeros((3, 3), kin.r.dtype)
-        inertia_prime = np.zeros((3, 3), kin.r.dtype)
         is1, _, is3 = ch.inertia_S
-        for i in range(self.n):
-            s1, s3 = kin.SB[i, 0], kin.SB[i, 2]
-            rt = skew(kin.r[i])
-            rpt = skew(kin.r_prime[i])
-            inertia += kin.I_B[i] + m * rt @ rt.T
-            inertia_prime += kin.phi_dot[i] * (is3 - is1) * (np.outer(s1, s3) + np.outer(s3, s1)) - m * (rpt @ rt + rt @ rpt)
+        s1, s3 = kin.SB[:, 0], kin.SB[:, 2]
+        eye = np.eye(3)
+        # sum_i [S_i B]^T I_S [S_i B] + m r~ r~^T, with r~ r~^T = |r|^2 I - r r^T
+        inertia = kin.I_B.sum(axis=0) + m * (np.sum(kin.r * kin.r) * eye - kin.r.T @ kin.r)
+        # I_i' = phi_dot_i (Is3 - Is1)(s1 s3^T + s3 s1^T);  r'~ r~ + r~ r'~ = r' r^T + r r'^T - 2 (r'.r) I
+        s13 = (kin.phi_dot[:, None] * s1).T @ s3
+        rpr = kin.r_prime.T @ kin.r
+        inertia_prime = (is3 - is1) * (s13 + s13.T) - m * (rpr + rpr.T - 2.0 * np.trace(rpr) * eye)
         return m_tot, r_c, r_c_prime, inertia, inertia_prime
 
     # ------------------------------------------------------------------ chain equations
@@ -203,16 +216,16 @@ class HingedChainEffector:
         I_y = kin.I_B @ y_hat  # (N, 3)
         # velocity-product and gravity accelerations of every CoM, and rate terms of every body
         a0 = (
-            np.cross(omega, np.cross(omega, kin.r))
-            + 2.0 * np.cross(omega, kin.r_prime)
+            _cross(omega, _cross(omega, kin.r))
+            + 2.0 * _cross(omega, kin.r_prime)
             + kin.kappa
             - g_B
         )
-        rot0 = kin.phi_dot[:, None] * (kin.I_B @ np.cross(omega, y_hat)) + np.cross(omega_i, np.einsum("nij,nj->ni", kin.I_B, omega_i))
+        rot0 = kin.phi_dot[:, None] * (kin.I_B @ _cross(omega, y_hat)) + _cross(omega_i, np.einsum("nij,nj->ni", kin.I_B, omega_i))
         yIy = I_y @ y_hat
         M = m * np.einsum("ijk,ilk->jl", P, P) + np.einsum("i,ij,il->jl", yIy, outboard, outboard)
         M_r = m * P.sum(axis=0)
-        M_w = m * np.cross(kin.r[:, None, :], P).sum(axis=0) + outboard.T @ I_y
+        M_w = m * _cross(kin.r[:, None, :], P).sum(axis=0) + outboard.T @ I_y
         f = (
             -self.chain.k * kin.theta
             - self.chain.c * kin.theta_dot
@@ -245,10 +258,9 @@ class HingedChainEffector:
         D = R @ B_th
         v_tr = -(Q @ c_th + m * kin.kappa.sum(axis=0))
         # d'/dt (R theta_dot) at theta_ddot = 0: sum_i phi_dot_i^2 y x I_i y + m r_i x kappa_i
-        R_prime_thd = np.zeros(3, kin.r.dtype)
-        for i in range(self.n):
-            R_prime_thd += kin.phi_dot[i] ** 2 * np.cross(self.y_hat, kin.I_B[i] @ self.y_hat) + m * np.cross(kin.r[i], kin.kappa[i])
-        v_rot = -(R @ c_th + R_prime_thd + np.cross(omega, R @ kin.theta_dot))
+        I_y = kin.I_B @ self.y_hat
+        R_prime_thd = (kin.phi_dot**2) @ _cross(self.y_hat, I_y) + m * _cross(kin.r, kin.kappa).sum(axis=0)
+        v_rot = -(R @ c_th + R_prime_thd + _cross(omega, R @ kin.theta_dot))
         self._cache = (A_th, B_th, c_th)
         return A, B, C, D, v_tr, v_rot
 
@@ -269,7 +281,7 @@ class HingedChainEffector:
         E = 0.5 * self.chain.k * float(kin.theta @ kin.theta)
         for i in range(self.n):
             omega_i = omega + kin.phi_dot[i] * self.y_hat
-            r_dot = kin.r_prime[i] + np.cross(omega, kin.r[i])
-            H += kin.I_B[i] @ omega_i + self.m * np.cross(kin.r[i], r_dot)
+            r_dot = kin.r_prime[i] + _cross(omega, kin.r[i])
+            H += kin.I_B[i] @ omega_i + self.m * _cross(kin.r[i], r_dot)
             E += 0.5 * omega_i @ kin.I_B[i] @ omega_i + 0.5 * self.m * r_dot @ r_dot
         return H, E

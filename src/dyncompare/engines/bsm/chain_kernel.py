@@ -43,7 +43,7 @@ W_ACC = 15  # in-plane centripetal acceleration of the CoM relative to the hinge
 W_W13 = 17  # w1 * w3 (s1.omega) (s3.omega)
 W_WW = 18  # w2'^2 + w3^2
 W_U = 19  # articulated column U_i (3)
-W_D = 22  # D_i
+W_DINV = 22  # 1 / D_i
 W_UU = 23  # u_i
 W_ZETA = 24  # zeta_i in-plane (alpha_y, a_x, a_z) (3)
 W_Q = 27  # coupling column Q_i (3)
@@ -233,16 +233,17 @@ def chain_contributions(p, theta, theta_dot, omega, g_B, work, A, Bm, Cm, D, v_t
         w[W_U] = I00
         w[W_U + 1] = I01
         w[W_U + 2] = I02
-        w[W_D] = I00
+        iD = 1.0 / I00
+        w[W_DINV] = iD
         w[W_UU] = uu
         # joint i eliminated: Ia = IA - U U^T / D (only the linear 2x2 block survives)
-        k11 = I11 - I01 * I01 / I00
-        k12 = I12 - I01 * I02 / I00
-        k22 = I22 - I02 * I02 / I00
+        k11 = I11 - I01 * I01 * iD
+        k12 = I12 - I01 * I02 * iD
+        k22 = I22 - I02 * I02 * iD
         zx = w[W_ZETA + 1]
         zz = w[W_ZETA + 2]
-        pa1 = p1 + k11 * zx + k12 * zz + I01 * uu / I00
-        pa2 = p2 + k12 * zx + k22 * zz + I02 * uu / I00
+        pa1 = p1 + k11 * zx + k12 * zz + I01 * uu * iD
+        pa2 = p2 + k12 * zx + k22 * zz + I02 * uu * iD
         if i > 0:
             # shift to the parent's hinge: l = h_i - h_{i-1} = -2 d s1_{i-1}, w = (l_z, -l_x)
             wa = 2.0 * d * work[i - 1, W_SIN]
@@ -296,11 +297,11 @@ def chain_contributions(p, theta, theta_dot, omega, g_B, work, A, Bm, Cm, D, v_t
     for i in range(n):
         w = work[i]
         U0, U1, U2 = w[W_U], w[W_U + 1], w[W_U + 2]
-        Di = w[W_D]
-        l0 = -(G00 * U0 + G10 * U1 + G20 * U2) / Di
-        l1 = -(G01 * U0 + G11 * U1 + G21 * U2) / Di
-        l2 = -(G02 * U0 + G12 * U1 + G22 * U2) / Di
-        cth = (w[W_UU] - (U0 * g0 + U1 * g1 + U2 * g2)) / Di
+        iD = w[W_DINV]
+        l0 = -(G00 * U0 + G10 * U1 + G20 * U2) * iD
+        l1 = -(G01 * U0 + G11 * U1 + G21 * U2) * iD
+        l2 = -(G02 * U0 + G12 * U1 + G22 * U2) * iD
+        cth = (w[W_UU] - (U0 * g0 + U1 * g1 + U2 * g2)) * iD
         at0 = l1 * x0 + l2 * z0
         at1 = l1 * x1 + l2 * z1
         at2 = l1 * x2 + l2 * z2
