@@ -113,3 +113,11 @@ def relative_principal_angle(sigma_a: np.ndarray, sigma_b: np.ndarray) -> np.nda
     sb = np.atleast_2d(np.asarray(sigma_b, float))
     out = np.array([principal_angle_between(mrp_to_dcm(a), mrp_to_dcm(b)) for a, b in zip(sa, sb)])
     return out if np.ndim(sigma_a) > 1 else out[0]
+
+
+def mrp_to_quaternion(sigma: np.ndarray) -> np.ndarray:
+    """MuJoCo body quaternion ``(w, x, y, z)`` (body to world) of ``sigma_BN``:
+    ``(1 - |s|^2, 2 s) / (1 + |s|^2)`` (the Euler parameters of B relative to N)."""
+    s = np.asarray(sigma, dtype=float)
+    q2 = float(s @ s)
+    return np.concatenate([[1.0 - q2], 2.0 * s]) / (1.0 + q2)

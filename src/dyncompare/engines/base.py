@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..case import TimeGrid, tick_step  # noqa: F401  (tick_step re-exported)
 from ..integrator import propagate_fixed_step
 from ..jit import JIT_ENABLED
 
@@ -68,10 +69,14 @@ class Trajectory:
 
 
 class Engine(ABC):
-    """An engine: state layout, initial state, kernels for the shared RK4, outputs."""
+    """An engine: state layout, initial state, kernels for the shared RK4, outputs.
+
+    Every engine is built from one :class:`~dyncompare.case.Case` (its ``case``).
+    """
 
     #: short name used in results and error messages
     name: str = "engine"
+    case = None
 
     @abstractmethod
     def state_names(self) -> list[str]:
@@ -100,24 +105,31 @@ class Engine(ABC):
         rhs(t, np.array(y, float), args, ydot)
         return ydot
 
-    def propagate(self, h: float, n_steps: int, record_every: int, compiled: bool | None = None) -> Trajectory:
+    def pre_step_kernel(self, compiled: bool):
+        """The input latch called at the start of every step, or None (constant inputs)."""
+        return None
+
+    def propagate(self, grid: TimeGrid | None = None, compiled: bool | None = None) -> Trajectory:
         """Propagate from the initial state with the shared RK4 and return the outputs.
 
         Parameters
         ----------
-        h : float
-            Step [s].
-        n_steps : int
-            Number of steps.
-        record_every : int
-            Steps between samples (0: final state only).
+        grid : TimeGrid, optional
+            Steps and sampling; default the case's own (:attr:`case`). The step is
+            ``grid.h``, Basilisk's nanosecond convention.
         compiled : bool, optional
             Fast path (default where numba is available) or reference path.
         """
+        grid = self.case.grid if grid is None else grid
         compiled = JIT_ENABLED if compiled is None else compiled
         rhs, post_step, args = self.kernels(compiled)
+        pre_step = self.pre_step_kernel(compiled)
+        h, n_steps = grid.h, grid.n_steps
         y0 = self.initial_state()
+        if pre_step is not None:
+            pre_step(0.0, y0, args)
         post_step(y0, args)  # the zero-length step at t = 0 (shadow switch / normalization)
+        extra = {} if pre_step is None else {"pre_step": pre_step}
         start = time.perf_counter()
         t_s, states, final, switches = propagate_fixed_step(
             rhs,
@@ -125,11 +137,12 @@ class Engine(ABC):
             y0,
             h,
             n_steps,
-            record_every,
+            grid.record_every,
             args,
             compiled=compiled,
             state_names=self.state_names(),
             engine=self.name,
+            **extra,
         )
         runtime = time.perf_counter() - start
         traj = self.outputs(t_s, states, switches)
@@ -140,36 +153,34 @@ class Engine(ABC):
 
 @dataclass
 class PlannedRun:
-    """An engine with its time grid, built but not yet propagated.
+    """An engine built from its case, not yet propagated.
 
     Attributes
     ----------
     engine : Engine
-    dt : float
-        Step [s].
-    n_steps : int
-    record_every : int
-        Steps per sample; 0 when recording is off.
+    grid : TimeGrid
+        The steps and sampling of this run (the case's own, or e.g. recording off).
     """
 
     engine: Engine
-    dt: float
-    n_steps: int
-    record_every: int
+    grid: TimeGrid
+
+    @property
+    def dt(self) -> float:
+        return self.grid.dt
+
+    @property
+    def n_steps(self) -> int:
+        return self.grid.n_steps
+
+    @property
+    def record_every(self) -> int:
+        return self.grid.record_every
 
     @property
     def tf(self) -> float:
-        return self.n_steps * self.dt
+        return self.grid.n_steps * self.grid.dt
 
     def execute(self, compiled: bool | None = None) -> Trajectory:
-        """Propagate and return the trajectory (RK4 step :func:`tick_step` of ``dt``)."""
-        return self.engine.propagate(tick_step(self.dt), self.n_steps, self.record_every, compiled)
-
-
-def tick_step(dt: float) -> float:
-    """The RK4 step for a sampling period ``dt`` [s], as Basilisk forms it: the period in
-    whole nanoseconds, times 1e-9 (physics.md section 8). For 0.1 s, 0.02 s and 10 s this
-    is ``dt`` itself; for 30 s it is 30.000000000000004 s, and using it keeps our BSM
-    bit-identical to Basilisk's there too. Periods below 1 ns are used as given."""
-    ns = int(float(dt) * 1e9 + 0.5)
-    return ns * 1.0e-9 if ns >= 1 else float(dt)
+        """Propagate and return the trajectory."""
+        return self.engine.propagate(self.grid, compiled)

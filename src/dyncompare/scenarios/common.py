@@ -1,5 +1,7 @@
-"""Helpers every scenario shares: the orbit from the parameters, the Kepler truth, the
-time grid, figure and JSON assembly. Written once; every scenario module uses them."""
+"""What every scenario shares: the orbit from the parameters, the Kepler truth, the generic
+``run`` (parameters -> cases -> :func:`~dyncompare.runner.run_case` -> summary, figures,
+runtime table, files) and ``bench``, and the physics-check helper. A scenario module only
+declares ``PARAMETERS`` and writes ``cases``, ``summarize``, ``figures`` and ``check``."""
 
 from __future__ import annotations
 
@@ -10,14 +12,14 @@ from typing import Any
 
 import numpy as np
 
-from ..attitude import relative_principal_angle  # noqa: F401  (re-exported for scenarios)
+from ..case import Case, InitialState, step_count  # noqa: F401  (step_count re-exported)
 from ..engines import Trajectory
 from ..io import ResultSet, provenance
 from ..orbits import MU_EARTH, ClassicalElements, KeplerOrbit, elements_to_rv
 from ..paths import resolve_results_dir
 from ..plotting import show_figures
+from ..runner import plan, run_case
 from ..timing import runtime_csv, time_interleaved
-from .parameters import MAX_STEPS
 
 DEFAULT_ORBIT = ClassicalElements.from_degrees(7000.0e3, 0.01, 33.3, 48.2, 347.8, 85.3)
 
@@ -52,22 +54,36 @@ def orbit_period(mu: float, oe0: ClassicalElements) -> float:
     return 2.0 * math.pi * math.sqrt(oe0.a**3 / mu)
 
 
-def step_count(tf: float, dt: float) -> int:
-    """Number of steps of ``dt`` in ``tf`` (``tf`` is on the step grid by construction).
+def orbit_initial_state(p: dict[str, Any], **attitude) -> InitialState:
+    """The system CoM on the parameters' initial orbit (``attitude``: the other
+    :class:`~dyncompare.case.InitialState` fields)."""
+    r0, v0 = initial_orbit_state(p["mu"], orbit_elements(p))
+    return InitialState(r0, v0, **attitude)
+
+
+class CheckFailed(AssertionError):
+    """A physics check of a scenario failed: names the check, the value and the bound."""
+
+
+def require(name: str, value: float, bound: float, *, above: float | None = None) -> None:
+    """Assert ``above < value < bound`` (``above`` optional) for the check ``name``.
 
     Raises
     ------
-    ValueError
-        If the count exceeds :data:`~.parameters.MAX_STEPS` (``dt`` far too small for the
-        horizon), naming ``dt``.
+    CheckFailed
+        ``"<name>: <value> is not below <bound>"`` (or not above ``above``).
     """
-    n = tf / dt
-    if not n <= MAX_STEPS:
-        raise ValueError(
-            f"parameter 'dt' = {dt!r} is invalid: {n:.3g} steps over the horizon {tf!r} s; expected at most "
-            f"{MAX_STEPS:.0e} steps"
-        )
-    return int(round(n))
+    value, bound = float(value), float(bound)
+    if not value < bound:
+        raise CheckFailed(f"{name}: {value!r} is not below the bound {bound!r}")
+    if above is not None and not value > above:
+        raise CheckFailed(f"{name}: {value!r} is not above {float(above)!r}")
+
+
+def require_true(name: str, condition: bool, detail: str = "") -> None:
+    """Assert ``condition`` for the check ``name`` (``CheckFailed`` with ``detail``)."""
+    if not condition:
+        raise CheckFailed(f"{name}: failed{': ' + detail if detail else ''}")
 
 
 @dataclass
@@ -149,12 +165,64 @@ def run_parameters(params: dict[str, Any], results_dir, save_timing: bool, valid
     return validate_parameters(**params)
 
 
-def bench_pair(name: str, regime: str | None, bsm_run, mujoco_run, trials: int) -> dict[str, Any]:
+def bench_case(name: str, regime: str | None, case: Case, trials: int) -> dict[str, Any]:
     """The runtime protocol on one case (both engines interleaved, recorders off): the
     ``dyncompare bench`` JSON object."""
-    med = time_interleaved({"bsm": bsm_run.execute, "mujoco": mujoco_run.execute}, trials)
-    return {"scenario": name, "regime": regime, "steps": bsm_run.n_steps, "trials": trials,
+    runs = {e: plan(case, e, record=False) for e in ("bsm", "mujoco")}
+    med = time_interleaved({e: r.execute for e, r in runs.items()}, trials)
+    return {"scenario": name, "regime": regime, "steps": case.grid.n_steps, "trials": trials,
             "bsm_s": med["bsm"], "mujoco_s": med["mujoco"]}
+
+
+def bench(module, regime: str | None = None, trials: int = 5, **params: Any) -> dict[str, Any]:
+    """Median propagation times of both engines on one timed case of a scenario module
+    (``module.TIMED``: case label -> runtime-table row; ``regime`` picks the case)."""
+    timed = module.TIMED
+    if len(timed) == 1:
+        if regime is not None:
+            raise ValueError(f"{module.NAME} has no regimes, got --regime {regime!r}")
+        label = next(iter(timed))
+    elif regime in timed:
+        label = regime
+    else:
+        raise ValueError(f"{module.NAME} needs --regime {' or '.join(timed)}, got {regime!r}")
+    p = module.validate_parameters(**params)
+    return bench_case(module.NAME, regime, module.cases(p)[label], trials)
+
+
+def run(module, show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None,
+        **params: Any) -> ScenarioResult:
+    """Run a scenario module: parameters -> ``module.cases`` -> every case on its engines ->
+    ``module.summarize`` -> ``module.figures``; the runtime protocol on ``module.TIMED``
+    with timing; the files written together (all or nothing).
+
+    Parameters
+    ----------
+    module : module
+        The scenario (``NAME``, ``PARAMETERS``, ``validate_parameters``, ``cases``,
+        ``summarize``, ``figures``, ``TIMED``, ``TIMING_HEADER``).
+    show_plots : bool
+        Show the figures.
+    save_json : bool
+        Write the JSON summary and the figures into the results folder.
+    save_timing : bool
+        Also run the runtime protocol and write ``<scenario>_runtime.csv``.
+    results_dir : str or Path, optional
+        Overrides the ``results_dir`` parameter.
+    **params
+        Any of ``module.PARAMETERS`` (unknown names raise ``ValueError``).
+    """
+    p = run_parameters(params, results_dir, save_timing, module.validate_parameters)
+    cases = module.cases(p)
+    trajectories = {label: run_case(case) for label, case in cases.items()}
+    result = ScenarioResult(p, trajectories)
+    result.summary = {**summary_header(module.NAME, p), **module.summarize(p, cases, trajectories)}
+    result.figures = module.figures(p, trajectories, result.summary)
+    timing = None
+    if p["save_timing"]:
+        timing = [(row(p), bench_case(module.NAME, label, cases[label], p["timing_trials"]))
+                  for label, row in module.TIMED.items()]
+    return finish_run(module.NAME, result, save_json, show_plots, timing, module.TIMING_HEADER)
 
 
 def finish_run(name: str, result: ScenarioResult, save_json: bool, show_plots: bool,

@@ -14,44 +14,22 @@ from typing import Any
 import numpy as np
 
 from .. import metrics
-from ..attitude import relative_principal_angle
-from ..engines import PlannedRun, Trajectory
-from ..engines.bsm.engine import BsmEngine
-from ..engines.mujoco.engine import MujocoMultibodyEngine
-from ..engines.mujoco.model import multibody_model
-from ..orbits import MU_EARTH, ClassicalElements
-from ..plotting import LABELS, PALETTE, new_figure, project_style, semilogy_floor
-from .common import (
-    bench_pair,
-    final_state_block,
-    finish_run,
-    initial_orbit_state,
-    kepler_truth,
-    orbit_elements,
-    orbit_period,
-    run_parameters,
-    ScenarioResult,
-    step_count,
-    summary_header,
-)
+from ..case import Case, TimeGrid, as_gravity
+from . import common
+from .common import final_state_block, initial_orbit_state, kepler_truth, orbit_elements, orbit_period, require
 from .parameters import Param, common_parameters, validate
-from .spacecraft_models import SPACECRAFT_PARAMETERS, build_spacecraft, check_spacecraft_parameters, panel_root_dcm
+from .spacecraft_models import SPACECRAFT_PARAMETERS, build_spacecraft, check_spacecraft_parameters, initial_state, inputs
 
 NAME = "scenarioCompareOrbitMultibody"
 REGIMES = {"compact": "Compact (hub + wheels)", "extended": "Extended (+ offset panels)"}
+TIMED = {regime: (lambda label: lambda p: label)(label) for regime, label in REGIMES.items()}
+TIMING_HEADER = "Regime"
 
 PARAMETERS: list[Param] = (
     common_parameters(dt=0.1, record_dt=60.0)
     + [Param("n_orbits", 1.0, "-", "horizon in orbit periods", low=0.0, low_open=True)]
     + SPACECRAFT_PARAMETERS
 )
-
-__all__ = [
-    "NAME", "PARAMETERS", "REGIMES", "validate_parameters", "hub_inertia_bsm", "initial_body_mass_distribution",
-    "initial_mujoco_root_state", "initial_orbit_state", "kepler_truth", "mujoco_model", "panel_root_dcm",
-    "relative_principal_angle", "gravity_gradient_rate_estimate", "build_bsm", "build_mujoco", "run_bsm",
-    "run_mujoco", "plot_results", "write_json_summary", "run", "bench",
-]
 
 
 def _check(p: dict[str, Any]) -> None:
@@ -74,180 +52,94 @@ def horizon(p: dict[str, Any]) -> float:
     return p["dt"] * math.floor(p["n_orbits"] * orbit_period(p["mu"], orbit_elements(p)) / p["dt"])
 
 
-def _params(params: dict[str, Any]) -> dict[str, Any]:
-    return validate_parameters(**params)
+def cases(p: dict[str, Any]) -> dict[str, Case]:
+    """Both regimes on the initial orbit."""
+    r0, v0 = initial_orbit_state(p["mu"], orbit_elements(p))
+    grid = TimeGrid.from_horizon(p["dt"], horizon(p), p["record_dt"], horizon_name="n_orbits")
+    out = {}
+    for regime in REGIMES:
+        sc = build_spacecraft(p, regime == "extended")
+        out[regime] = Case(sc, initial_state(p, sc, r0, v0), grid, as_gravity(p["mu"]), inputs(p, sc), name=regime)
+    return out
 
 
-def spacecraft(with_panels: bool, **params: Any):
-    """The spacecraft description of a regime (the one source of both engines)."""
-    return build_spacecraft(_params(params), with_panels)
-
-
-def hub_inertia_bsm(**params: Any) -> np.ndarray:
-    """BSM hub inertia: core + the three wheel tensors [kg m^2] (diag(400.16, 380.16, 360.16))."""
-    return spacecraft(False, **params).bsm_hub_inertia
-
-
-def initial_body_mass_distribution(with_panels: bool, **params: Any) -> tuple[np.ndarray, np.ndarray]:
-    """Masses [kg] and CoM positions from B [m] of the lumped bodies at t = 0 (hub, panels)."""
-    return spacecraft(with_panels, **params).body_mass_distribution()
-
-
-def initial_mujoco_root_state(with_panels: bool, r_CN_N, v_CN_N, **params: Any) -> tuple[np.ndarray, np.ndarray]:
-    """Hub-origin position [m] and velocity [m/s] of the MuJoCo free joint from the system CoM
-    state: ``r_BN_N = r_CN_N - c``, ``v_BN_N = v_CN_N - omega0 x c`` (c with wheel masses)."""
-    p = _params(params)
-    c = build_spacecraft(p, with_panels).system_com_B(include_wheels=True)
-    return np.asarray(r_CN_N) - c, np.asarray(v_CN_N) - np.cross(p["omega0_B"], c)
-
-
-def mujoco_model(with_panels: bool, **params: Any):
-    """The compiled MuJoCo model of a regime."""
-    return multibody_model(spacecraft(with_panels, **params))
-
-
-def gravity_gradient_rate_estimate(mu: float = MU_EARTH, oe0: ClassicalElements | None = None, **params: Any) -> float:
-    """``3 (mu/a^3) dI / (trace(I_sys)/3)`` [rad/s^2] of the extended spacecraft at t = 0.
+def gravity_gradient_rate_estimate(case: Case, a: float) -> float:
+    """``3 (mu/a^3) dI / (trace(I_sys)/3)`` [rad/s^2] of a case's spacecraft at t = 0.
 
     ``dI`` is the eigenvalue spread of the point-mass inertia of the lumped body centres
     about the system CoM; ``I_sys`` is the full system inertia about the CoM.
     """
-    p = _params({**params, "mu": mu})
-    oe0 = orbit_elements(p) if oe0 is None else oe0
-    sc = build_spacecraft(p, True)
-    m, r = sc.body_mass_distribution()
+    sc, theta = case.spacecraft, case.initial.hinge_theta
+    m, r = sc.body_mass_distribution(theta)
     c = (m[:, None] * r).sum(axis=0) / m.sum()
     point = sum(mi * (np.dot(ri - c, ri - c) * np.eye(3) - np.outer(ri - c, ri - c)) for mi, ri in zip(m, r))
     ev = np.linalg.eigvalsh(point)
-    dI = ev[-1] - ev[0]
-    I_sys = sc.system_inertia_about_com()
-    return float(3.0 * (mu / oe0.a**3) * dI / (np.trace(I_sys) / 3.0))
+    return float(3.0 * (case.mu / a**3) * (ev[-1] - ev[0]) / (np.trace(sc.system_inertia_about_com(theta)) / 3.0))
 
 
-def _grid(p: dict[str, Any], record: bool) -> tuple[int, int]:
-    return step_count(horizon(p), p["dt"]), (step_count(p["record_dt"], p["dt"]) if record else 0)
-
-
-def build_bsm(with_panels: bool, record: bool = True, **params: Any) -> PlannedRun:
-    """The BSM engine of a regime on the initial orbit, not yet propagated."""
-    p = _params(params)
-    r0, v0 = initial_orbit_state(p["mu"], orbit_elements(p))
-    engine = BsmEngine(build_spacecraft(p, with_panels), p["mu"], r0, v0, omega0_BN_B=p["omega0_B"])
-    return PlannedRun(engine, p["dt"], *_grid(p, record))
-
-
-def build_mujoco(with_panels: bool, record: bool = True, **params: Any) -> PlannedRun:
-    """The MuJoCo engine of a regime on the initial orbit, not yet propagated."""
-    p = _params(params)
-    r0, v0 = initial_orbit_state(p["mu"], orbit_elements(p))
-    engine = MujocoMultibodyEngine(build_spacecraft(p, with_panels), p["mu"], r0, v0, p["omega0_B"])
-    return PlannedRun(engine, p["dt"], *_grid(p, record))
-
-
-def run_bsm(with_panels: bool, **params: Any) -> Trajectory:
-    """Propagate the BSM engine of a regime."""
-    return build_bsm(with_panels, **params).execute()
-
-
-def run_mujoco(with_panels: bool, **params: Any) -> Trajectory:
-    """Propagate the MuJoCo engine of a regime."""
-    return build_mujoco(with_panels, **params).execute()
-
-
-def regime_metrics(bsm: Trajectory, mj: Trajectory, truth: Trajectory) -> dict[str, Any]:
-    """Per-regime metrics of scenarios.md."""
-    att = metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN)
-    t_end = float(bsm.t_s[-1])
-    return {
-        "n_samples": bsm.n_samples,
-        "bsm_vs_kepler_max_m": float(metrics.position_difference(bsm.r_CN_N, truth.r_CN_N).max()),
-        "mujoco_vs_kepler_max_m": float(metrics.position_difference(mj.r_CN_N, truth.r_CN_N).max()),
-        "cross_engine_orbit_max_m": float(metrics.position_difference(bsm.r_CN_N, mj.r_CN_N).max()),
-        "cross_engine_attitude_max_rad": float(att.max()),
-        "cross_engine_wheel_speed_max_radps": float(metrics.vector_difference(bsm.wheel_speeds, mj.wheel_speeds).max()),
-        "attitude_accel_scale_from_peak_radps2": float(2.0 * att.max() / t_end**2),
-    }
-
-
-def write_json_summary(p: dict[str, Any], trajectories: dict[str, dict[str, Trajectory]]) -> dict[str, Any]:
-    """The JSON summary: header, gravity-gradient estimate, and per-regime metrics."""
-    summary = summary_header(NAME, p)
-    summary["gravity_gradient_rate_estimate_radps2"] = gravity_gradient_rate_estimate(**p)
+def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
+    """The gravity-gradient estimate and, per regime, the metrics of scenarios.md."""
+    s: dict[str, Any] = {"gravity_gradient_rate_estimate_radps2": gravity_gradient_rate_estimate(
+        cases["extended"], orbit_elements(p).a)}
     for regime, tr in trajectories.items():
-        block = regime_metrics(tr["bsm"], tr["mujoco"], tr["kepler"])
-        block["final_state"] = {"bsm": final_state_block(tr["bsm"], True), "mujoco": final_state_block(tr["mujoco"], True)}
-        summary[regime] = block
-    return summary
+        bsm, mj = tr["bsm"], tr["mujoco"]
+        truth = kepler_truth(p["mu"], orbit_elements(p), bsm.t_s)
+        att = metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN)
+        s[regime] = {
+            "n_samples": bsm.n_samples,
+            "bsm_vs_kepler_max_m": float(metrics.position_difference(bsm.r_CN_N, truth.r_CN_N).max()),
+            "mujoco_vs_kepler_max_m": float(metrics.position_difference(mj.r_CN_N, truth.r_CN_N).max()),
+            "cross_engine_orbit_max_m": float(metrics.position_difference(bsm.r_CN_N, mj.r_CN_N).max()),
+            "cross_engine_attitude_max_rad": float(att.max()),
+            "cross_engine_wheel_speed_max_radps": float(metrics.vector_difference(bsm.wheel_speeds, mj.wheel_speeds).max()),
+            "attitude_accel_scale_from_peak_radps2": float(2.0 * att.max() / float(bsm.t_s[-1]) ** 2),
+            "final_state": {"bsm": final_state_block(bsm, True), "mujoco": final_state_block(mj, True)},
+        }
+    return s
 
 
-@project_style()
-def plot_results(trajectories: dict[str, dict[str, Trajectory]]) -> dict[str, Any]:
-    """Figures ``compactOrbit``, ``attError`` and ``regimes`` (name -> figure)."""
-    figs = {}
-    c = trajectories["compact"]
-    t_h = c["bsm"].t_s / 3600.0
-    fig, ax = new_figure()
-    ax.semilogy(t_h, semilogy_floor(metrics.position_difference(c["bsm"].r_CN_N, c["kepler"].r_CN_N)),
-                color=PALETTE["bsm"], label=f"{LABELS['bsm']} vs Kepler")
-    ax.semilogy(t_h, semilogy_floor(metrics.position_difference(c["mujoco"].r_CN_N, c["kepler"].r_CN_N)), "--",
-                color=PALETTE["mujoco"], label=f"{LABELS['mujoco']} vs Kepler")
-    ax.semilogy(t_h, semilogy_floor(metrics.position_difference(c["bsm"].r_CN_N, c["mujoco"].r_CN_N)), ":",
-                color=PALETTE["cross"], label=LABELS["cross"])
-    ax.set_xlabel("time [h]")
-    ax.set_ylabel("system CoM position difference [m]")
-    ax.set_title("Compact regime (hub + wheels): orbit of the system CoM")
-    ax.legend()
-    figs["compactOrbit"] = fig
+def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
+    """Figures ``compactOrbit``, ``attError``, ``regimes``."""
+    from .compare_orbit_multibody_figures import plot_results
 
-    e = trajectories["extended"]
-    fig, ax = new_figure()
-    att = metrics.attitude_difference(e["bsm"].sigma_BN, e["mujoco"].sigma_BN)
-    ax.plot(e["bsm"].t_s / 3600.0, np.degrees(att), color=PALETTE["cross"], label=LABELS["cross"])
-    ax.set_xlabel("time [h]")
-    ax.set_ylabel("hub attitude difference [deg]")
-    ax.set_title("Extended regime: principal angle between the hub attitudes")
-    ax.legend()
-    figs["attError"] = fig
+    with_truth = {r: {**tr, "kepler": kepler_truth(p["mu"], orbit_elements(p), tr["bsm"].t_s)}
+                  for r, tr in trajectories.items()}
+    return plot_results(with_truth)
 
-    fig, ax = new_figure()
-    for regime, style in (("compact", "-"), ("extended", "--")):
-        tr = trajectories[regime]
-        ax.semilogy(tr["bsm"].t_s / 3600.0, semilogy_floor(metrics.position_difference(tr["bsm"].r_CN_N, tr["mujoco"].r_CN_N)),
-                    style, color=PALETTE["cross"], alpha=1.0 if regime == "compact" else 0.7, label=REGIMES[regime])
-    ax.set_xlabel("time [h]")
-    ax.set_ylabel("BSM vs MuJoCo system CoM difference [m]")
-    ax.set_title("Cross-engine CoM difference, compact against extended")
-    ax.legend()
-    figs["regimes"] = fig
-    return figs
+
+def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
+    """The physics checks (``CheckFailed`` naming the check, the value and the bound): the
+    compact regime agrees to its round-off floor, each engine follows Kepler to the RK4
+    bound, the extended regime's attitude difference dwarfs the compact floor, and at the
+    defaults it is Basilisk's 0.7944 rad."""
+    c, e = summary["compact"], summary["extended"]
+    steps_scale = max(1.0, (p["dt"] / 0.1) ** 4)  # RK4 truncation grows as dt^4
+    n = int(horizon(p) // p["record_dt"]) + 1
+    common.require_true("sample count", c["n_samples"] == e["n_samples"] == n)
+    require("compact: cross-engine CoM [m]", c["cross_engine_orbit_max_m"], 1e-6 * steps_scale)
+    require("compact: cross-engine wheel speed [rad/s]", c["cross_engine_wheel_speed_max_radps"], 1e-6)
+    require("compact: cross-engine attitude [rad]", c["cross_engine_attitude_max_rad"], 1e-3)
+    require("compact: BSM vs Kepler [m]", c["bsm_vs_kepler_max_m"], 2e-7 * steps_scale * p["n_orbits"] ** 1.5)
+    require("extended: cross-engine CoM [m]", e["cross_engine_orbit_max_m"], 2e-5 * steps_scale)
+    require("extended attitude difference over 100 x the compact floor [rad]", e["cross_engine_attitude_max_rad"],
+            np.inf, above=100 * c["cross_engine_attitude_max_rad"])
+    defaults = validate_parameters()
+    if all(p[k] == defaults[k] for k in defaults if k not in ("results_dir", "save_timing", "timing_trials")):
+        require("defaults: |extended attitude - 0.7944| [rad]", abs(e["cross_engine_attitude_max_rad"] - 0.7944), 0.01)
+        require("defaults: extended cross-engine CoM [m]", e["cross_engine_orbit_max_m"], 2e-6)
+
+
+def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None, **params):
+    """Run the scenario (:func:`.common.run`)."""
+    return common.run(_this(), show_plots, save_json, save_timing, results_dir, **params)
 
 
 def bench(regime: str | None = None, trials: int = 5, **params: Any) -> dict[str, Any]:
-    """Median propagation times of both engines for one regime (runtime protocol)."""
-    if regime not in REGIMES:
-        raise ValueError(f"{NAME} needs --regime compact or extended, got {regime!r}")
-    with_panels = regime == "extended"
-    return bench_pair(NAME, regime, build_bsm(with_panels, record=False, **params),
-                      build_mujoco(with_panels, record=False, **params), trials)
+    """Runtime protocol on one regime (:func:`.common.bench`)."""
+    return common.bench(_this(), regime, trials, **params)
 
 
-def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None,
-        **params: Any) -> ScenarioResult:
-    """Run both regimes with both engines, the truth, metrics and figures; optionally write files.
+def _this():
+    import sys
 
-    Parameters are those of :func:`dyncompare.scenarios.compare_orbit.run`.
-    """
-    p = run_parameters(params, results_dir, save_timing, validate_parameters)
-    trajectories = {}
-    for regime in REGIMES:
-        with_panels = regime == "extended"
-        bsm = run_bsm(with_panels, **p)
-        mj = run_mujoco(with_panels, **p)
-        trajectories[regime] = {"bsm": bsm, "mujoco": mj, "kepler": kepler_truth(p["mu"], orbit_elements(p), bsm.t_s)}
-    result = ScenarioResult(p, trajectories)
-    result.summary = write_json_summary(p, trajectories)
-    result.figures = plot_results(trajectories)
-    timing = None
-    if p["save_timing"]:
-        timing = [(label, bench(regime, trials=p["timing_trials"], **p)) for regime, label in REGIMES.items()]
-    return finish_run(NAME, result, save_json, show_plots, timing, first_header="Regime")
+    return sys.modules[__name__]

@@ -14,29 +14,23 @@ from typing import Any
 import numpy as np
 
 from .. import metrics
-from ..engines import PlannedRun, Trajectory
-from ..engines.bsm.engine import BsmEngine
-from ..engines.mujoco.engine import MujocoMultibodyEngine
-from ..plotting import LABELS, PALETTE, new_figure, project_style, semilogy_floor
-from .common import ScenarioResult, bench_pair, final_state_block, finish_run, run_parameters, step_count, summary_header
+from ..case import Case, TimeGrid
+from . import common
+from .common import final_state_block, require, require_true
 from .parameters import Param, common_parameters, validate
-from .spacecraft_models import SPACECRAFT_PARAMETERS, build_spacecraft, check_spacecraft_parameters
+from .spacecraft_models import SPACECRAFT_PARAMETERS, build_spacecraft, check_spacecraft_parameters, initial_state, inputs
 
 NAME = "scenarioCompareRwPanels"
 #: wheel-body mass [kg] of the diagnostic run that removes the wheel-mass model difference
 NEAR_MASSLESS_WHEEL_KG = 1.0e-12
+TIMED = {"main": lambda p: f"Free floating ({p['tf']:g} s, dt={p['dt']:g} s)"}
+TIMING_HEADER = "Case"
 
 PARAMETERS: list[Param] = (
     common_parameters(dt=0.02, record_dt=0.5)
     + [Param("tf", 120.0, "s", "horizon, a whole multiple of record_dt", low=0.0, low_open=True)]
     + SPACECRAFT_PARAMETERS
 )
-
-__all__ = [
-    "NAME", "PARAMETERS", "NEAR_MASSLESS_WHEEL_KG", "validate_parameters", "spacecraft", "wheel_mass_fraction",
-    "build_bsm", "build_mujoco", "run_bsm", "run_mujoco", "cross_engine_metrics", "plot_results",
-    "write_json_summary", "run", "bench",
-]
 
 
 def _check(p: dict[str, Any]) -> None:
@@ -57,47 +51,27 @@ def validate_parameters(**params: Any) -> dict[str, Any]:
     return validate(PARAMETERS, params, _check)
 
 
-def spacecraft(**params: Any):
-    """The hub + wheels + panels description (the one source of both engines)."""
-    return build_spacecraft(validate_parameters(**params), True)
+def _case(p: dict[str, Any], engines=("bsm", "mujoco"), name: str = "free floating") -> Case:
+    sc = build_spacecraft(p, True)
+    grid = TimeGrid.from_horizon(p["dt"], p["tf"], p["record_dt"])
+    return Case(sc, initial_state(p, sc, np.zeros(3), np.zeros(3)), grid, None, inputs(p, sc), engines=engines,
+                name=name)
 
 
-def wheel_mass_fraction(**params: Any) -> float:
+def cases(p: dict[str, Any]) -> dict[str, Case]:
+    """The free flyer on both engines, and MuJoCo again with near-massless wheel bodies (the
+    BSM's balanced wheels carry no mass at all)."""
+    return {"main": _case(p), "massless_wheels": _case({**p, "rw_mass": NEAR_MASSLESS_WHEEL_KG}, ("mujoco",),
+                                                        "near-massless MuJoCo wheels")}
+
+
+def wheel_mass_fraction(sc) -> float:
     """Mass of the MuJoCo wheel bodies over the total mass [-] (the BSM wheels carry none)."""
-    sc = spacecraft(**params)
     m_wheels = sum(w.mass for w in sc.wheels)
     return float(m_wheels / (sc.hub.mass + sum(p.mass for p in sc.panels) + m_wheels))
 
 
-def _grid(p: dict[str, Any], record: bool) -> tuple[int, int]:
-    return step_count(p["tf"], p["dt"]), (step_count(p["record_dt"], p["dt"]) if record else 0)
-
-
-def build_bsm(record: bool = True, **params: Any) -> PlannedRun:
-    """The BSM engine free floating (mu = 0, CoM at the origin at rest), not yet propagated."""
-    p = validate_parameters(**params)
-    engine = BsmEngine(spacecraft(**p), 0.0, np.zeros(3), np.zeros(3), omega0_BN_B=p["omega0_B"])
-    return PlannedRun(engine, p["dt"], *_grid(p, record))
-
-
-def build_mujoco(record: bool = True, **params: Any) -> PlannedRun:
-    """The MuJoCo multibody free floating (mu = 0, CoM at the origin at rest), not yet propagated."""
-    p = validate_parameters(**params)
-    engine = MujocoMultibodyEngine(spacecraft(**p), 0.0, np.zeros(3), np.zeros(3), p["omega0_B"])
-    return PlannedRun(engine, p["dt"], *_grid(p, record))
-
-
-def run_bsm(**params: Any) -> Trajectory:
-    """Propagate the BSM engine."""
-    return build_bsm(**params).execute()
-
-
-def run_mujoco(**params: Any) -> Trajectory:
-    """Propagate the MuJoCo engine."""
-    return build_mujoco(**params).execute()
-
-
-def cross_engine_metrics(bsm: Trajectory, mj: Trajectory) -> dict[str, float]:
+def cross_engine_metrics(bsm, mj) -> dict[str, float]:
     """Maximum BSM-vs-MuJoCo differences of hub attitude, hub rate, wheel speeds, hinge angles."""
     return {
         "cross_engine_attitude_max_rad": float(metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN).max()),
@@ -107,86 +81,67 @@ def cross_engine_metrics(bsm: Trajectory, mj: Trajectory) -> dict[str, float]:
     }
 
 
-def write_json_summary(p: dict[str, Any], bsm: Trajectory, mj: Trajectory, mj_massless: Trajectory) -> dict[str, Any]:
-    """The JSON summary: cross-engine maxima, the wheel-mass diagnostic, final states."""
-    summary = summary_header(NAME, p)
-    summary["n_samples"] = bsm.n_samples
-    summary["tf_s"] = float(bsm.t_s[-1])
-    summary.update(cross_engine_metrics(bsm, mj))
-    summary["wheel_mass_fraction"] = wheel_mass_fraction(**p)
-    summary["near_massless_wheels"] = {"rw_mass_kg": NEAR_MASSLESS_WHEEL_KG, **cross_engine_metrics(bsm, mj_massless)}
-    summary["final_state"] = {"bsm": final_state_block(bsm, True), "mujoco": final_state_block(mj, True)}
-    return summary
+def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
+    """Cross-engine maxima, the wheel-mass diagnostic, the hinge amplitude, final states."""
+    bsm, mj = trajectories["main"]["bsm"], trajectories["main"]["mujoco"]
+    massless = trajectories["massless_wheels"]["mujoco"]
+    return {
+        "n_samples": bsm.n_samples,
+        "tf_s": float(bsm.t_s[-1]),
+        **cross_engine_metrics(bsm, mj),
+        "wheel_mass_fraction": wheel_mass_fraction(cases["main"].spacecraft),
+        "near_massless_wheels": {"rw_mass_kg": NEAR_MASSLESS_WHEEL_KG, **cross_engine_metrics(bsm, massless)},
+        "final_state": {"bsm": final_state_block(bsm, True), "mujoco": final_state_block(mj, True)},
+        "panel_theta_amplitude_rad": float(np.abs(bsm.panel_theta).max()),
+    }
 
 
-@project_style()
-def plot_results(bsm: Trajectory, mj: Trajectory, mj_massless: Trajectory, rw_mass_kg: float) -> dict[str, Any]:
-    """Figures ``rate``, ``panels`` and ``attError`` (name -> figure); ``rw_mass_kg`` is the
-    wheel-body mass of the ``mj`` run."""
-    figs = {}
-    fig, axes = new_figure(nrows=3, figsize=(7.0, 6.0), sharex=True)
-    for i, ax in enumerate(axes):
-        ax.plot(bsm.t_s, bsm.omega_BN_B[:, i], color=PALETTE["bsm"], lw=5, alpha=0.3, label=LABELS["bsm"])
-        ax.plot(mj.t_s, mj.omega_BN_B[:, i], "--", color=PALETTE["mujoco"], lw=1.0, label=LABELS["mujoco"])
-        ax.set_ylabel(f"$\\omega_{'xyz'[i]}$ [rad/s]")
-    axes[0].set_title("Hub body rates, free floating")
-    axes[0].legend(loc="upper right")
-    axes[-1].set_xlabel("time [s]")
-    figs["rate"] = fig
+def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
+    """Figures ``rate``, ``panels``, ``attError``."""
+    from .compare_rw_panels_figures import plot_results
 
-    fig, (ax, ax_d) = new_figure(nrows=2, figsize=(7.0, 5.6), sharex=True)
-    for j, (name, style) in enumerate((("+x panel", "-"), ("-x panel", ":"))):
-        ax.plot(bsm.t_s, np.degrees(bsm.panel_theta[:, j]), style, color=PALETTE["bsm"], lw=4, alpha=0.35,
-                label=f"{LABELS['bsm']}, {name}")
-        ax.plot(mj.t_s, np.degrees(mj.panel_theta[:, j]), style, color=PALETTE["mujoco"], lw=1.0,
-                label=f"{LABELS['mujoco']}, {name}")
-        ax_d.semilogy(bsm.t_s, semilogy_floor(np.abs(bsm.panel_theta[:, j] - mj.panel_theta[:, j])), style,
-                      color=PALETTE["cross"], label=f"{LABELS['cross']}, {name}")
-    ax.set_ylabel("hinge angle [deg]")
-    ax.set_title("Panel hinge angles (spring-damper)")
-    ax.legend(fontsize=8)
-    ax_d.set_xlabel("time [s]")
-    ax_d.set_ylabel("hinge angle difference [rad]")
-    ax_d.legend(fontsize=8)
-    figs["panels"] = fig
+    t = trajectories
+    return plot_results(t["main"]["bsm"], t["main"]["mujoco"], t["massless_wheels"]["mujoco"], p["rw_mass"],
+                        NEAR_MASSLESS_WHEEL_KG)
 
-    fig, ax = new_figure()
-    ax.semilogy(bsm.t_s, semilogy_floor(metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN)), color=PALETTE["cross"],
-                label=f"{LABELS['cross']}, MuJoCo wheels of {rw_mass_kg:g} kg")
-    ax.semilogy(bsm.t_s, semilogy_floor(metrics.attitude_difference(bsm.sigma_BN, mj_massless.sigma_BN)), "--",
-                color=PALETTE["cross"], alpha=0.7,
-                label=f"{LABELS['cross']}, MuJoCo wheels of {NEAR_MASSLESS_WHEEL_KG:g} kg")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("hub attitude difference [rad]")
-    ax.set_title("BSM against MuJoCo: hub attitude")
-    ax.legend()
-    figs["attError"] = fig
-    return figs
+
+def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
+    """The physics checks (``CheckFailed`` naming the check, the value and the bound): with
+    near-massless MuJoCo wheels the engines agree to round-off (bounds in units of the
+    machine epsilon, grown with the horizon and dt^4); at the given wheel mass the hinge
+    difference is the wheel-mass model difference; at the defaults the measured agreement."""
+    eps = np.finfo(float).eps
+    growth = max(1.0, (p["tf"] / 120.0) ** 2) * max(1.0, (p["dt"] / 0.02) ** 4)
+    nm = summary["near_massless_wheels"]
+    for key, units in (("attitude_max_rad", 5e3), ("rate_max_radps", 1e2), ("wheel_speed_max_radps", 1e4),
+                       ("panel_theta_max_rad", 1e2)):
+        require(f"near-massless wheels: cross-engine {key}", nm[f"cross_engine_{key}"], units * eps * growth)
+    model_bound = 3.0 * summary["wheel_mass_fraction"] * summary["panel_theta_amplitude_rad"]
+    require("hinge difference within the wheel-mass model bound [rad]", summary["cross_engine_panel_theta_max_rad"],
+            model_bound + 1e2 * eps * growth)
+    if p["rw_mass"] > 1e3 * nm["rw_mass_kg"]:
+        require("hinge difference above 1e3 x its near-massless value [rad]", summary["cross_engine_panel_theta_max_rad"],
+                np.inf, above=1e3 * nm["cross_engine_panel_theta_max_rad"])
+    defaults = validate_parameters()
+    if all(p[k] == defaults[k] for k in defaults if k not in ("results_dir", "save_timing", "timing_trials")):
+        for key, bound in (("attitude_max_rad", 1e-10), ("rate_max_radps", 5e-12), ("wheel_speed_max_radps", 5e-12),
+                           ("panel_theta_max_rad", 5e-9)):
+            require(f"defaults: cross-engine {key}", summary[f"cross_engine_{key}"], bound)
+    n = int(round(p["tf"] / p["record_dt"])) + 1
+    require_true("sample count", summary["n_samples"] == n, f"{summary['n_samples']} samples, expected {n}")
+
+
+def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None, **params):
+    """Run the scenario (:func:`.common.run`)."""
+    return common.run(_this(), show_plots, save_json, save_timing, results_dir, **params)
 
 
 def bench(regime: str | None = None, trials: int = 5, **params: Any) -> dict[str, Any]:
-    """Median propagation times of both engines (runtime protocol, recorders off)."""
-    if regime is not None:
-        raise ValueError(f"{NAME} has no regimes, got --regime {regime!r}")
-    return bench_pair(NAME, None, build_bsm(record=False, **params), build_mujoco(record=False, **params), trials)
+    """Runtime protocol on the free flyer (:func:`.common.bench`)."""
+    return common.bench(_this(), regime, trials, **params)
 
 
-def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None,
-        **params: Any) -> ScenarioResult:
-    """Run both engines, the near-massless-wheel diagnostic, metrics and figures; optionally
-    write files.
+def _this():
+    import sys
 
-    Parameters are those of :func:`dyncompare.scenarios.compare_orbit.run`. The result's
-    ``trajectories["main"]`` holds ``bsm``, ``mujoco`` and ``mujoco_massless_wheels``.
-    """
-    p = run_parameters(params, results_dir, save_timing, validate_parameters)
-    bsm = run_bsm(**p)
-    mj = run_mujoco(**p)
-    mj_massless = run_mujoco(**{**p, "rw_mass": NEAR_MASSLESS_WHEEL_KG})  # BSM wheels carry no mass at all
-    result = ScenarioResult(p, {"main": {"bsm": bsm, "mujoco": mj, "mujoco_massless_wheels": mj_massless}})
-    result.summary = write_json_summary(p, bsm, mj, mj_massless)
-    result.figures = plot_results(bsm, mj, mj_massless, p["rw_mass"])
-    timing = None
-    if p["save_timing"]:
-        timing = [(f"Free floating ({p['tf']:g} s, dt={p['dt']:g} s)", bench(trials=p["timing_trials"], **p))]
-    return finish_run(NAME, result, save_json, show_plots, timing)
+    return sys.modules[__name__]

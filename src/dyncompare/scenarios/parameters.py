@@ -14,6 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from ..case.grid import MAX_STEPS, steps_per  # noqa: F401  (re-exported)
 from ..orbits import MU_EARTH
 
 
@@ -139,28 +140,6 @@ def common_parameters(dt: float, record_dt: float) -> list[Param]:
         Param("dt", dt, "s", "integrator step", low=0.0, low_open=True),
         Param("record_dt", record_dt, "s", "sampling period, a whole multiple of dt", low=0.0, low_open=True),
     ]
-
-
-#: largest step count a scenario accepts: 2**53, where consecutive floats stop being
-#: consecutive integers (and far beyond any run that could finish)
-MAX_STEPS = float(2**53)
-
-
-def steps_per(name: str, interval: float, dt: float) -> int:
-    """``interval / dt`` as an integer, or ``ValueError`` if it is not a whole multiple."""
-    bad = ValueError(
-        f"parameter {name!r} = {interval!r} is invalid: expected a whole multiple of dt = {dt!r} s "
-        f"(at most {MAX_STEPS:.0e} steps)"
-    )
-    ratio = interval / dt
-    # beyond 2**53 every float is a whole number (the test below would be vacuous) and the
-    # step counters overflow; interval / dt can even overflow to inf (dt = 5e-324)
-    if not ratio <= MAX_STEPS:
-        raise bad
-    n = int(round(ratio))
-    if n < 1 or abs(ratio - n) > 1e-9 * max(1.0, ratio):
-        raise bad
-    return n
 
 
 def validate(

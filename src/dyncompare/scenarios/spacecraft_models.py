@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from ..case import InitialState, Inputs
 from ..spacecraft import HingedPanel, Hub, ReactionWheel, Spacecraft
 from ..spacecraft.description import check_inertia
 from .parameters import Param
@@ -54,8 +55,7 @@ def panel_root_dcm(hinge_x: float) -> np.ndarray:
     return np.diag([-1.0, -1.0, 1.0]) if math.copysign(1.0, hinge_x) > 0 else np.eye(3)
 
 
-def build_spacecraft(p: dict[str, Any], with_panels: bool, *, external_torque_B=(0.0, 0.0, 0.0),
-                     wheel_torques: bool = True, panel_damping: bool = True) -> Spacecraft:
+def build_spacecraft(p: dict[str, Any], with_panels: bool, *, panel_damping: bool = True) -> Spacecraft:
     """The spacecraft description from validated parameters.
 
     Parameters
@@ -64,24 +64,28 @@ def build_spacecraft(p: dict[str, Any], with_panels: bool, *, external_torque_B=
         Validated parameters (see :data:`SPACECRAFT_PARAMETERS`).
     with_panels : bool
         Extended regime (hub + wheels + two panels) or compact (hub + wheels).
-    external_torque_B : array_like (3,)
-        Constant body torque on the hub [N m].
-    wheel_torques, panel_damping : bool
-        Switch the motor torques / hinge damping off (free-floating conservation tests).
+    panel_damping : bool
+        Switch the hinge damping off (free-floating conservation tests).
     """
     hub = Hub(p["hub_mass"], np.diag(p["hub_core_inertia"]))
-    wheels = [
-        ReactionWheel(name, axis, p["rw_js"], p["rw_jt"], p["rw_mass"], u if wheel_torques else 0.0)
-        for name, axis, u in zip(WHEEL_NAMES, np.eye(3), p["rw_torque"])
-    ]
+    wheels = [ReactionWheel(name, axis, p["rw_js"], p["rw_jt"], p["rw_mass"]) for name, axis in zip(WHEEL_NAMES, np.eye(3))]
     panels = []
     if with_panels:
-        theta0 = math.radians(p["panel_theta0_deg"])  # = deg * (pi/180), Basilisk's conversion
         for name, x_h in zip(PANEL_NAMES, (p["panel_hinge_x"], -p["panel_hinge_x"])):
-            panels.append(
-                HingedPanel(
-                    name, p["panel_mass"], p["panel_inertia"], p["panel_d"], p["panel_k"],
-                    p["panel_c"] if panel_damping else 0.0, [x_h, 0.0, 0.0], panel_root_dcm(x_h), theta0, 0.0,
-                )
-            )
-    return Spacecraft(hub, wheels, panels, external_torque_B)
+            panels.append(HingedPanel(name, p["panel_mass"], p["panel_inertia"], p["panel_d"], p["panel_k"],
+                                      p["panel_c"] if panel_damping else 0.0, [x_h, 0.0, 0.0], panel_root_dcm(x_h)))
+    return Spacecraft(hub, wheels, panels)
+
+
+def initial_state(p: dict[str, Any], sc: Spacecraft, r_CN_N, v_CN_N) -> InitialState:
+    """The system CoM at ``r_CN_N`` [m], ``v_CN_N`` [m/s]; identity attitude, ``omega0_B``;
+    wheels at rest relative to the hub; every panel at ``panel_theta0_deg``, at rest."""
+    theta0 = math.radians(p["panel_theta0_deg"])  # = deg * (pi/180), Basilisk's conversion
+    n_p = len(sc.panels)
+    return InitialState(r_CN_N, v_CN_N, omega_BN_B=p["omega0_B"], hinge_theta=np.full(n_p, theta0),
+                        hinge_theta_dot=np.zeros(n_p))
+
+
+def inputs(p: dict[str, Any], sc: Spacecraft, *, wheel_torques: bool = True) -> Inputs:
+    """The wheels' constant motor torques ``rw_torque`` (off with ``wheel_torques=False``)."""
+    return Inputs.build(len(sc.wheels), len(sc.panels), wheel_torque=p["rw_torque"] if wheel_torques else None)

@@ -96,10 +96,8 @@ class ReactionWheel:
         Axial and transverse inertia [kg m^2].
     mass : float
         Mass of the MuJoCo wheel body [kg] (the balanced BSM wheel carries none).
-    motor_torque : float
-        Constant motor torque command [N m], positive about the spin axis on the wheel.
-    omega0 : float
-        Initial wheel speed relative to the hub [rad/s].
+
+    Motor torques and initial speeds belong to a :class:`~dyncompare.case.Case`.
     """
 
     name: str
@@ -107,8 +105,6 @@ class ReactionWheel:
     js: float
     jt: float
     mass: float = 1.0e-6
-    motor_torque: float = 0.0
-    omega0: float = 0.0
 
     def __post_init__(self):
         axis = _vec3(f"{self.name} spin axis", self.spin_axis_B)
@@ -119,11 +115,6 @@ class ReactionWheel:
         object.__setattr__(self, "js", _positive("rw_js", self.js, "kg m^2"))
         object.__setattr__(self, "jt", _positive("rw_jt", self.jt, "kg m^2"))
         object.__setattr__(self, "mass", _positive("rw_mass", self.mass, "kg"))
-        for name in ("motor_torque", "omega0"):
-            v = float(getattr(self, name))
-            if not math.isfinite(v):
-                raise ValueError(f"{self.name} {name} must be finite, got {v!r}")
-            object.__setattr__(self, name, v)
         if 2.0 * self.jt < self.js * (1.0 - 1e-12):
             raise ValueError(f"rw_js, rw_jt violate the triangle inequality (2 jt >= js), got js={self.js}, jt={self.jt}")
 
@@ -154,8 +145,8 @@ class HingedPanel:
         Hinge point from B [m].
     dcm_HB : ndarray (3, 3)
         Hinge frame H relative to B; the H 2-axis is the hinge axis.
-    theta0, theta_dot0 : float
-        Initial deflection [rad] and rate [rad/s].
+
+    Deflections, rates and hinge motor torques belong to a :class:`~dyncompare.case.Case`.
     """
 
     name: str
@@ -166,8 +157,6 @@ class HingedPanel:
     c: float
     r_HB_B: np.ndarray
     dcm_HB: np.ndarray
-    theta0: float = 0.0
-    theta_dot0: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "mass", _positive("panel_mass", self.mass, "kg"))
@@ -180,11 +169,6 @@ class HingedPanel:
         object.__setattr__(self, "c", _positive("panel_c", self.c, "N m s/rad", allow_zero=True))
         object.__setattr__(self, "r_HB_B", _vec3("r_HB_B", self.r_HB_B))
         object.__setattr__(self, "dcm_HB", _dcm("dcm_HB", self.dcm_HB))
-        for name in ("theta0", "theta_dot0"):
-            v = float(getattr(self, name))
-            if not math.isfinite(v):
-                raise ValueError(f"{self.name} {name} must be finite, got {v!r}")
-            object.__setattr__(self, name, v)
 
     def dcm_SB(self, theta: float) -> np.ndarray:
         """``[SB] = M2(theta) [HB]``."""
@@ -209,62 +193,83 @@ def panel_dcm_SB(theta: float, dcm_HB: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class Spacecraft:
-    """Hub, wheels (in order) and panels (in order), plus a constant external torque.
+    """Hub, wheels (in order), panels (in order) and hinged chains (in order).
 
     Attributes
     ----------
     hub : Hub
     wheels : tuple of ReactionWheel
     panels : tuple of HingedPanel
-    external_torque_B : ndarray (3,)
-        Constant body-frame torque on the hub [N m] (Basilisk's extForceTorque).
+    chains : tuple
+        Serial chains of hinged segments (flexible arrays).
+    hub_inertia_includes_wheels : bool
+        False (default): ``hub.inertia_Bc_B`` is the bare core and the BSM hub inertia is the
+        core plus every wheel tensor. True: it is given as Basilisk's ``IHubPntBc_B`` for
+        balanced wheels, i.e. with the wheel tensors already folded in; the MuJoCo hub body
+        then carries it minus the wheel tensors.
     """
 
     hub: Hub
     wheels: tuple[ReactionWheel, ...] = ()
     panels: tuple[HingedPanel, ...] = ()
-    external_torque_B: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    chains: tuple = ()
+    hub_inertia_includes_wheels: bool = False
 
     def __post_init__(self):
         object.__setattr__(self, "wheels", tuple(self.wheels))
         object.__setattr__(self, "panels", tuple(self.panels))
-        object.__setattr__(self, "external_torque_B", _vec3("external_torque_B", self.external_torque_B))
+        object.__setattr__(self, "chains", tuple(self.chains))
+        names = [w.name for w in self.wheels] + [p.name for p in self.panels] + [c.name for c in self.chains]
+        if len(set(names)) != len(names):
+            raise ValueError(f"wheel, panel and chain names must be unique, got {names}")
+        if self.hub_inertia_includes_wheels:
+            check_inertia("hub inertia without the wheel tensors", self.core_inertia)
+
+    @property
+    def core_inertia(self) -> np.ndarray:
+        """The bare hub's inertia about its CoM (the MuJoCo hub body) [kg m^2]."""
+        if not self.hub_inertia_includes_wheels:
+            return self.hub.inertia_Bc_B
+        inertia = self.hub.inertia_Bc_B.copy()
+        for w in self.wheels:
+            inertia = inertia - w.inertia_B
+        return inertia
 
     @property
     def bsm_hub_inertia(self) -> np.ndarray:
         """Hub inertia about the hub CoM for the BSM: core plus every wheel tensor, added
-        as matrices in wheel order [kg m^2]."""
+        as matrices in wheel order [kg m^2] (or the given inertia when it includes them)."""
+        if self.hub_inertia_includes_wheels:
+            return self.hub.inertia_Bc_B.copy()
         inertia = self.hub.inertia_Bc_B.copy()
         for w in self.wheels:
             inertia = inertia + w.inertia_B
         return inertia
 
-    def body_mass_distribution(self, theta: list[float] | None = None, include_wheels: bool = False):
+    def body_mass_distribution(self, theta, include_wheels: bool = False):
         """Masses [kg] and CoM positions from B [m] of the lumped bodies.
 
-        Order: hub, (wheels,) panels at deflections ``theta`` (initial ones by default).
+        Order: hub, (wheels,) panels at deflections ``theta`` [rad] (one per panel).
         """
-        theta = [p.theta0 for p in self.panels] if theta is None else list(theta)
         masses = [self.hub.mass]
         points = [self.hub.r_BcB_B]
         if include_wheels:
             for w in self.wheels:
                 masses.append(w.mass)
                 points.append(np.zeros(3))
-        for p, th in zip(self.panels, theta):
+        for p, th in zip(self.panels, theta, strict=True):
             masses.append(p.mass)
             points.append(p.r_SB_B(th))
         return np.array(masses), np.array(points)
 
-    def system_com_B(self, theta: list[float] | None = None, include_wheels: bool = False) -> np.ndarray:
-        """System CoM from B [m] (BSM: ``include_wheels=False``; MuJoCo: True)."""
+    def system_com_B(self, theta, include_wheels: bool = False) -> np.ndarray:
+        """System CoM from B [m] at deflections ``theta`` (BSM: ``include_wheels=False``; MuJoCo: True)."""
         m, r = self.body_mass_distribution(theta, include_wheels)
         return (m[:, None] * r).sum(axis=0) / m.sum()
 
-    def system_inertia_about_com(self, theta: list[float] | None = None) -> np.ndarray:
+    def system_inertia_about_com(self, theta) -> np.ndarray:
         """Full BSM system inertia about the system CoM at deflections ``theta`` [kg m^2]:
         point-mass part + BSM hub inertia + every panel tensor."""
-        theta = [p.theta0 for p in self.panels] if theta is None else list(theta)
         m, r = self.body_mass_distribution(theta)
         c = (m[:, None] * r).sum(axis=0) / m.sum()
         inertia = self.bsm_hub_inertia.copy()

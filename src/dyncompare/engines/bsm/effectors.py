@@ -30,18 +30,20 @@ class ReactionWheelEffector:
 
     n_states = 1
 
-    def __init__(self, wheel: ReactionWheel, offset: int):
+    def __init__(self, wheel: ReactionWheel, offset: int, omega0: float = 0.0):
         self.wheel = wheel
         self.offset = offset
         self.g_hat = wheel.spin_axis_B
         self.js = wheel.js
-        self.u = wheel.motor_torque
+        self.omega0 = float(omega0)
+        #: motor torque held over the current step [N m] (set by the engine's pre-step)
+        self.u = 0.0
 
     def state_names(self) -> list[str]:
         return [f"Omega_{self.wheel.name}"]
 
     def initial_states(self) -> list[float]:
-        return [self.wheel.omega0]
+        return [self.omega0]
 
     def mass_properties(self, y, omega):
         return 0.0, _Z3, _Z3, _Z33, _Z33
@@ -62,9 +64,13 @@ class HingedPanelEffector:
 
     n_states = 2
 
-    def __init__(self, panel: HingedPanel, offset: int):
+    def __init__(self, panel: HingedPanel, offset: int, theta0: float = 0.0, theta_dot0: float = 0.0):
         self.panel = panel
         self.offset = offset
+        self.theta0 = float(theta0)
+        self.theta_dot0 = float(theta_dot0)
+        #: hinge motor torque held over the current step [N m] (set by the engine's pre-step)
+        self.u = 0.0
         self.m = panel.mass
         self.I_S = np.diag(panel.inertia_S)
         self.Is1, self.Is2, self.Is3 = panel.inertia_S
@@ -80,7 +86,7 @@ class HingedPanelEffector:
         return [f"theta_{self.panel.name}", f"theta_dot_{self.panel.name}"]
 
     def initial_states(self) -> list[float]:
-        return [self.panel.theta0, self.panel.theta_dot0]
+        return [self.theta0, self.theta_dot0]
 
     def _frames(self, y):
         theta, theta_dot = y[self.offset], y[self.offset + 1]
@@ -114,6 +120,8 @@ class HingedPanelEffector:
             - m * d * (s3 @ np.cross(omega, np.cross(omega, self.r_H)))
             + s2 @ np.cross(-d * s1, m * g_B)
         )
+        if self.u != 0.0:
+            rhs += self.u
         c_theta = rhs / Ih
         f = self.Is2 * s2 + m * d * np.cross(r_S, s3)
         A = m * d * np.outer(s3, a_theta)

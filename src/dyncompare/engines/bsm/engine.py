@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...attitude import mrp_rate_matrix, mrp_to_dcm, skew
-from ...checks import gravitational_parameter, vec3
+from ...case import Case, hub_origin_state
 from ...orbits.gravity import gravity_field
 from ...spacecraft import Spacecraft
 from ..base import Engine, Trajectory
@@ -31,63 +31,61 @@ HUB_STATE_NAMES = [f"{n}[{i}]" for n in ("r_BN_N", "v_BN_N", "sigma_BN", "omega_
 
 
 class BsmEngine(Engine):
-    """Back-substitution engine for a :class:`~dyncompare.spacecraft.Spacecraft`.
+    """Back-substitution engine of a :class:`~dyncompare.case.Case`.
+
+    The hub inertia used is ``spacecraft.bsm_hub_inertia`` (core + locked wheel tensors);
+    wheels are balanced (massless), panels are hinged bodies. A ``translational_only`` case
+    is Basilisk's ``pointMassTranslationalOnly`` hub: state ``r_BN_N, v_BN_N``.
 
     Parameters
     ----------
-    spacecraft : Spacecraft
-        The description; the hub inertia used is ``spacecraft.bsm_hub_inertia`` (core +
-        locked wheel tensors), wheels are balanced (massless), panels are hinged bodies.
-    mu : float
-        Gravitational parameter [m^3/s^2]; 0 for free floating.
-    r_CN_N0, v_CN_N0 : array_like (3,)
-        Initial SYSTEM CoM position [m] and velocity [m/s].
-    sigma0_BN : array_like (3,)
-        Initial hub attitude (MRP).
-    omega0_BN_B : array_like (3,)
-        Initial hub rate [rad/s].
-    translational_only : bool
-        Hub-only translation (Basilisk's ``pointMassTranslationalOnly``): the state is
-        ``r_BN_N, v_BN_N``; requires no effectors and ``r_BcB_B = 0``.
+    case : Case
+        The validated case (nothing is checked again here).
     """
 
     name = "bsm"
 
-    def __init__(
-        self,
-        spacecraft: Spacecraft,
-        mu: float,
-        r_CN_N0,
-        v_CN_N0,
-        sigma0_BN=(0.0, 0.0, 0.0),
-        omega0_BN_B=(0.0, 0.0, 0.0),
-        translational_only: bool = False,
-    ):
+    def __init__(self, case: Case):
+        self.case = case
+        spacecraft = case.spacecraft
         self.spacecraft = spacecraft
-        self.mu = gravitational_parameter(mu)
-        self.r_CN_N0 = vec3("r_CN_N0", r_CN_N0)
-        self.v_CN_N0 = vec3("v_CN_N0", v_CN_N0)
-        self.sigma0_BN = vec3("sigma0_BN", sigma0_BN)
-        self.omega0_BN_B = vec3("omega0_BN_B", omega0_BN_B)
-        self.translational_only = bool(translational_only)
-        if self.translational_only and (spacecraft.wheels or spacecraft.panels or np.any(spacecraft.hub.r_BcB_B)):
-            raise ValueError("translational_only requires a hub without effectors and with r_BcB_B = 0")
+        self.mu = case.mu
+        self.translational_only = case.translational_only
         hub = spacecraft.hub
         self.m_hub = hub.mass
         self.r_hub = hub.r_BcB_B
         rt = skew(self.r_hub)
         self.I_hub = spacecraft.bsm_hub_inertia + self.m_hub * rt @ rt.T
-        self.tau_B = spacecraft.external_torque_B
+        self.n_wheels, self.n_panels = len(spacecraft.wheels), len(spacecraft.panels)
+        init = case.initial
         offset = 12
         self.effectors: list = []
-        for w in spacecraft.wheels:
-            self.effectors.append(ReactionWheelEffector(w, offset))
+        for w, omega0 in zip(spacecraft.wheels, init.wheel_speeds):
+            self.effectors.append(ReactionWheelEffector(w, offset, omega0))
             offset += 1
-        for p in spacecraft.panels:
-            self.effectors.append(HingedPanelEffector(p, offset))
+        for p, th, thd in zip(spacecraft.panels, init.hinge_theta, init.hinge_theta_dot):
+            self.effectors.append(HingedPanelEffector(p, offset, th, thd))
             offset += 2
         self.n_state = 6 if self.translational_only else offset
+        self.input_times, self.input_values = case.inputs.packed()
+        #: inputs held over the current step: wheel torques, hinge torques, force (3), torque (3)
+        self.u_now = self.input_values[0].copy()
+        self.force_frame_N = case.inputs.force_frame == "N"
+        self.has_force = not case.inputs.force.is_zero
+        self.apply_inputs(0.0)
         self._packed = None
+
+    def apply_inputs(self, t: float) -> None:
+        """Latch the inputs held from ``t`` [s] (reference path; the compiled path's pre-step
+        does the same on the packed arrays)."""
+        k = max(int(np.searchsorted(self.input_times, t + 0.5e-9, side="right")) - 1, 0)
+        self.u_now[:] = self.input_values[k]
+        n_w, n_p = self.n_wheels, self.n_panels
+        for e in self.effectors:
+            i = e.offset - 12
+            e.u = float(self.u_now[i]) if i < n_w else float(self.u_now[n_w + (i - n_w) // 2])
+        self.force_in = self.u_now[n_w + n_p : n_w + n_p + 3]
+        self.tau_B = self.u_now[n_w + n_p + 3 : n_w + n_p + 6]
 
     # ------------------------------------------------------------------ layout
     def state_names(self) -> list[str]:
@@ -126,18 +124,17 @@ class BsmEngine(Engine):
     def initial_state(self) -> np.ndarray:
         """Hub state from the CoM initial conditions (physics.md section 1)."""
         y = np.zeros(self.n_state)
-        y[0:3] = self.r_CN_N0
-        y[3:6] = self.v_CN_N0
+        init = self.case.initial
+        y[0:3] = init.r_CN_N
+        y[3:6] = init.v_CN_N
         if self.translational_only:
             return y
-        y[6:9] = self.sigma0_BN
-        y[9:12] = self.omega0_BN_B
+        y[6:9] = init.sigma_BN
+        y[9:12] = init.omega_BN_B
         for e in self.effectors:
             y[e.offset : e.offset + e.n_states] = e.initial_states()
         _, c, c_prime, _, _ = self.mass_properties(y)
-        NB = mrp_to_dcm(self.sigma0_BN).T
-        y[0:3] = self.r_CN_N0 - NB @ c
-        y[3:6] = self.v_CN_N0 - NB @ (c_prime + np.cross(self.omega0_BN_B, c))
+        y[0:3], y[3:6] = hub_origin_state(init.r_CN_N, init.v_CN_N, init.sigma_BN, init.omega_BN_B, c, c_prime)
         return y
 
     # ------------------------------------------------------------------ dynamics (reference)
@@ -177,6 +174,8 @@ class BsmEngine(Engine):
         D += inertia
         F_g_B = m * (BN @ g_N)
         v_tr += -2.0 * m * np.cross(omega, c_prime) - m * np.cross(omega, np.cross(omega, c)) + F_g_B
+        if self.has_force:
+            v_tr += BN @ self.force_in if self.force_frame_N else self.force_in
         v_rot += -np.cross(omega, inertia @ omega) - inertia_prime @ omega + np.cross(c, F_g_B) + self.tau_B
         A_inv = np.linalg.inv(A)
         omega_dot = np.linalg.inv(D - C @ A_inv @ B) @ (v_rot - C @ A_inv @ v_tr)
@@ -212,6 +211,12 @@ class BsmEngine(Engine):
                 return kernel.rhs_translational, kernel.post_step_translational, self.packed()
             return kernel.rhs, kernel.post_step, self.packed()
         return _reference_rhs, _reference_post_step, self
+
+    def pre_step_kernel(self, compiled: bool):
+        """The input latch run at the start of every step, or None when the inputs are constant."""
+        if self.case.inputs.is_constant:
+            return None
+        return kernel.pre_step if compiled else _reference_pre_step
 
     # ------------------------------------------------------------------ outputs
     def outputs(self, t_s: np.ndarray, states: np.ndarray, switches: int = 0) -> Trajectory:
@@ -274,3 +279,7 @@ def _reference_rhs(t, y, engine: BsmEngine, ydot):
 
 def _reference_post_step(y, engine: BsmEngine):
     return engine.post_step_reference(y)
+
+
+def _reference_pre_step(t, y, engine: BsmEngine):
+    engine.apply_inputs(t)

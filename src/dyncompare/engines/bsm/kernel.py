@@ -6,7 +6,10 @@ The model is packed into float64 arrays (:func:`pack`):
 * ``wheels``: one row per wheel ``[g_hat (3), js, u]``
 * ``panels``: one row per panel ``[m, Is1, Is2, Is3, d, k, c, r_HB_B (3), dcm_HB (9)]``
 * ``mats``, ``vecs``, ``pan``: scratch (3x3 matrices, 3-vectors, per-panel
-  ``a_theta (3), b_theta (3), c_theta``), so an evaluation allocates nothing.
+  ``a_theta (3), b_theta (3), c_theta``), so an evaluation allocates nothing;
+* ``inp``: the inputs held over the current step ``[wheel torques (n_w), hinge torques
+  (n_p), force (3), torque_B (3)]``, latched by :func:`pre_step` from the schedule
+  ``in_t`` (K,), ``in_v`` (K, n_w + n_p + 6); ``flags = [has_force, force_in_N]``.
 
 The arithmetic follows the reference path term by term (same formulas, same explicit
 3x3 inverses); only the summation order inside small products may differ, so the two
@@ -33,14 +36,12 @@ def pack(engine) -> tuple:
     hub[0] = engine.m_hub
     hub[1:4] = engine.r_hub
     hub[4:13] = engine.I_hub.ravel()
-    hub[13:16] = engine.tau_B
     hub[16] = engine.mu
     sc = engine.spacecraft
     wheels = np.zeros((len(sc.wheels), WHEEL_SIZE))
     for i, w in enumerate(sc.wheels):
         wheels[i, 0:3] = w.spin_axis_B
         wheels[i, 3] = w.js
-        wheels[i, 4] = w.motor_torque
     panels = np.zeros((len(sc.panels), PANEL_SIZE))
     for i, p in enumerate(sc.panels):
         panels[i, 0] = p.mass
@@ -53,7 +54,9 @@ def pack(engine) -> tuple:
     mats = np.zeros((12, 3, 3))
     vecs = np.zeros((16, 3))
     pan = np.zeros((max(len(sc.panels), 1), 7))
-    return hub, wheels, panels, mats, vecs, pan
+    inp = engine.input_values[0].copy()
+    flags = np.array([float(engine.has_force), float(engine.force_frame_N)])
+    return hub, wheels, panels, mats, vecs, pan, inp, engine.input_times.copy(), engine.input_values.copy(), flags
 
 
 # ---------------------------------------------------------------------- 3-vector helpers
@@ -213,8 +216,9 @@ def mass_properties(y, hub, panels, mats, vecs):
 @jit
 def rhs(t, y, args, ydot):
     """BSM derivative evaluation (physics.md 2.5), compiled."""
-    hub, wheels, panels, mats, vecs, pan = args
+    hub, wheels, panels, mats, vecs, pan, inp, _, _, flags = args
     n_w = wheels.shape[0]
+    n_p = panels.shape[0]
     sigma = y[6:9]
     omega = y[9:12]
     BN = mats[3]
@@ -265,7 +269,7 @@ def rhs(t, y, args, ydot):
     for k in range(n_w):
         g0, g1, g2 = wheels[k, 0], wheels[k, 1], wheels[k, 2]
         js = wheels[k, 3]
-        u = wheels[k, 4]
+        u = inp[k]
         jo = js * y[12 + k]
         # omega x g
         c0 = w1 * g2 - w2 * g1
@@ -314,6 +318,8 @@ def rhs(t, y, args, ydot):
             tmp2[i] = mp * g_B[i]
         _cross(tmp, tmp2, f)
         rhs_h += _dot(s2, f)
+        if inp[n_w + k] != 0.0:
+            rhs_h += inp[n_w + k]
         c_th = rhs_h / Ih
         pan[k, 6] = c_th
         # f = Is2 s2 + m d r_S x s3 ;  r_S = r_H - d s1
@@ -364,13 +370,22 @@ def rhs(t, y, args, ydot):
     for i in range(3):
         g_B[i] = m * g_B[i]
         v_tr[i] += -m * tmp2[i] + g_B[i]
+    if flags[0] != 0.0:  # external force at B
+        force = inp[n_w + n_p : n_w + n_p + 3]
+        if flags[1] != 0.0:
+            _matvec(BN, force, tmp)
+            for i in range(3):
+                v_tr[i] += tmp[i]
+        else:
+            for i in range(3):
+                v_tr[i] += force[i]
     # v_rot += -w x [I] w - [I'] w + c x (m g_B) + tau
     _matvec(inertia, omega, tmp)
     _cross(omega, tmp, tmp2)
     _matvec(inertia_p, omega, tmp)
     _cross(c, g_B, f)
     for i in range(3):
-        v_rot[i] += -tmp2[i] - tmp[i] + f[i] + hub[13 + i]
+        v_rot[i] += -tmp2[i] - tmp[i] + f[i] + inp[n_w + n_p + 3 + i]
     # Schur complement solve
     _inv3(A, Ainv)
     _matmul(Cm, Ainv, T1)  # C A^-1
@@ -407,11 +422,23 @@ def rhs(t, y, args, ydot):
     # back-substitution
     _matvec(BN, tmp, rddot)
     for k in range(n_w):
-        ydot[12 + k] = wheels[k, 4] / wheels[k, 3] - (wheels[k, 0] * wdot[0] + wheels[k, 1] * wdot[1] + wheels[k, 2] * wdot[2])
+        ydot[12 + k] = inp[k] / wheels[k, 3] - (wheels[k, 0] * wdot[0] + wheels[k, 1] * wdot[1] + wheels[k, 2] * wdot[2])
     for k in range(panels.shape[0]):
         i_th = 12 + n_w + 2 * k
         ydot[i_th] = y[i_th + 1]
         ydot[i_th + 1] = _dot(pan[k, 0:3], rddot) + _dot(pan[k, 3:6], wdot) + pan[k, 6]
+
+
+@jit
+def pre_step(t, y, args):
+    """Latch the inputs held over the step starting at ``t`` [s] (a switch time within half a
+    nanosecond of ``t`` counts as reached: Basilisk's clock is integer nanoseconds)."""
+    inp, in_t, in_v = args[6], args[7], args[8]
+    k = 0
+    while k + 1 < in_t.shape[0] and in_t[k + 1] <= t + 0.5e-9:
+        k += 1
+    for i in range(inp.shape[0]):
+        inp[i] = in_v[k, i]
 
 
 @jit

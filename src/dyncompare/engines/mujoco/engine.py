@@ -12,11 +12,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from ...attitude import quaternion_to_mrp
-from ...checks import gravitational_parameter
-from ...checks import vec3 as _vec3
+from ...attitude import mrp_to_quaternion, quaternion_to_mrp
+from ...case import Case, hub_origin_state
 from ...jit import JIT_ENABLED
-from ...spacecraft import Spacecraft
 from ..base import Engine, Trajectory
 from . import kernels as _k
 from .model import (
@@ -92,9 +90,10 @@ class _MujocoEngine(Engine):
 
     name = "mujoco"
 
-    def __init__(self, model: mujoco.MjModel, layout: _k.KernelLayout):
+    def __init__(self, model: mujoco.MjModel, layout: _k.KernelLayout, case: Case):
         self.model = model
         self.layout = layout
+        self.case = case
         self._workspaces: dict[bool, tuple] = {}
 
     def state_names(self) -> list[str]:
@@ -125,6 +124,13 @@ class _MujocoEngine(Engine):
         rhs, post_step, args, _ = self._workspaces[compiled]
         return rhs, post_step, args
 
+    def pre_step_kernel(self, compiled: bool):
+        """The input latch run at the start of every step, or None when the inputs are constant."""
+        if self.case.inputs.is_constant:
+            return None
+        compiled = bool(compiled) and JIT_ENABLED and _k.capi.AVAILABLE
+        return _k.compiled_pre_step if compiled else _k.reference_pre_step
+
     def kernel_data(self, compiled: bool) -> mujoco.MjData:
         """The ``mjData`` the kernels of one path write into (last evaluation's loads,
         ``xipos``, ``qacc`` ...), for inspection and tests."""
@@ -136,30 +142,38 @@ class _MujocoEngine(Engine):
         return states[:, : self.model.nq], states[:, self.model.nq :]
 
 
+def _layout(model: mujoco.MjModel, case: Case, wheel_act: list[int], hinge_dof: list[int], hub_body: int) -> _k.KernelLayout:
+    """The kernel layout of ``model`` for ``case``: joints, gravity, and the input latch."""
+    quat_qpos, quat_dof, lin_qpos, lin_dof = joint_layout(model)
+    inputs = case.inputs
+    in_t, in_v = inputs.packed()
+    inp = in_v[0].copy()
+    wheel_act = np.array(wheel_act, dtype=np.int64)
+    ctrl = np.zeros(model.nu)
+    ctrl[wheel_act] = inp[: wheel_act.size]
+    torque_body = hub_body if not inputs.torque_B.is_zero else -1
+    flags = np.array([float(not inputs.force.is_zero), float(inputs.force_frame == "N"),
+                      float(not inputs.hinge_torque.is_zero)])
+    return _k.KernelLayout(quat_qpos, quat_dof, lin_qpos, lin_dof, case.mu, ctrl, torque_body, hub_body, wheel_act,
+                           np.array(hinge_dof, dtype=np.int64), inp, in_t, in_v, flags)
+
+
 class MujocoPointMassEngine(_MujocoEngine):
-    """One body on three slide joints with point-mass gravity (scenarioCompareOrbit).
+    """One body on three slide joints with point-mass gravity (a ``translational_only`` case).
+
+    The body carries the hub's mass and principal inertia (irrelevant to translation).
 
     Parameters
     ----------
-    mass : float
-        [kg].
-    inertia_diag : array_like, shape (3,)
-        Principal inertia [kg m^2] (carried by the body, irrelevant to translation).
-    mu : float
-        Gravitational parameter [m^3/s^2]; 0 for no gravity.
-    r_N0, v_N0 : array_like, shape (3,)
-        Initial position [m] and velocity [m/s], inertial.
+    case : Case
     """
 
-    def __init__(self, mass: float, inertia_diag, mu: float, r_N0, v_N0):
-        model = point_mass_model(mass, inertia_diag)
-        quat_qpos, quat_dof, lin_qpos, lin_dof = joint_layout(model)
-        layout = _k.KernelLayout(
-            quat_qpos, quat_dof, lin_qpos, lin_dof, gravitational_parameter(mu), np.zeros(model.nu), -1, np.zeros(3)
-        )
-        super().__init__(model, layout)
-        self.r_N0 = _vec3("r_N0", r_N0)
-        self.v_N0 = _vec3("v_N0", v_N0)
+    def __init__(self, case: Case):
+        hub = case.spacecraft.hub
+        model = point_mass_model(hub.mass, np.diag(hub.inertia_Bc_B))
+        super().__init__(model, _layout(model, case, [], [], -1), case)
+        self.r_N0 = case.initial.r_CN_N
+        self.v_N0 = case.initial.v_CN_N
         self._slide_q = [int(model.jnt_qposadr[model.joint(n).id]) for n in POINT_MASS_JOINTS]
         self._slide_v = [int(model.jnt_dofadr[model.joint(n).id]) for n in POINT_MASS_JOINTS]
 
@@ -186,39 +200,25 @@ class MujocoMultibodyEngine(_MujocoEngine):
 
     Parameters
     ----------
-    sc : Spacecraft
-        The description the model is generated from (:func:`.model.multibody_model`).
-    mu : float
-        Gravitational parameter [m^3/s^2]; 0 means no gravity (free floating).
-    r_CN_N0, v_CN_N0 : array_like, shape (3,)
-        Initial SYSTEM CoM position [m] and velocity [m/s], inertial.
-    omega0_B : array_like, shape (3,)
-        Initial hub angular velocity in hub axes [rad/s]; the initial attitude is identity.
+    case : Case
+        The model is generated from ``case.spacecraft`` (:func:`.model.multibody_model`).
 
     Notes
     -----
-    The free joint carries the hub origin: ``r_BN_N = r_CN_N0 - c``,
-    ``v_BN_N = v_CN_N0 - (omega0 x c + c')`` with ``c`` the initial system CoM from the hub
-    origin (MuJoCo masses, wheels included, panels at ``theta0``) and ``c'`` its rate from
-    the initial hinge rates (zero in the scenarios).
+    The free joint carries the hub origin, set from the case's system-CoM state by
+    :func:`dyncompare.case.hub_origin_state` with ``c`` the initial system CoM from the hub
+    origin (MuJoCo masses, wheels included, panels at their initial deflections) and ``c'``
+    its rate from the initial hinge rates.
     """
 
-    def __init__(self, sc: Spacecraft, mu: float, r_CN_N0, v_CN_N0, omega0_B):
+    def __init__(self, case: Case):
+        sc = case.spacecraft
         model = multibody_model(sc)
-        quat_qpos, quat_dof, lin_qpos, lin_dof = joint_layout(model)
-        ctrl = np.zeros(model.nu)
-        for w in sc.wheels:
-            ctrl[model.actuator(wheel_motor_name(w.name)).id] = w.motor_torque
         hub_id = model.body(HUB_BODY).id
-        torque_body = hub_id if np.any(sc.external_torque_B != 0.0) else -1
-        layout = _k.KernelLayout(
-            quat_qpos, quat_dof, lin_qpos, lin_dof, gravitational_parameter(mu), ctrl, torque_body, sc.external_torque_B.copy()
-        )
-        super().__init__(model, layout)
+        wheel_act = [model.actuator(wheel_motor_name(w.name)).id for w in sc.wheels]
+        hinge_dof = [int(model.jnt_dofadr[model.joint(panel_joint_name(p.name)).id]) for p in sc.panels]
+        super().__init__(model, _layout(model, case, wheel_act, hinge_dof, hub_id), case)
         self.sc = sc
-        self.r_CN_N0 = _vec3("r_CN_N0", r_CN_N0)
-        self.v_CN_N0 = _vec3("v_CN_N0", v_CN_N0)
-        self.omega0_B = _vec3("omega0_B", omega0_B)
         free = model.joint(HUB_JOINT).id
         self._hub_q = int(model.jnt_qposadr[free])
         self._hub_v = int(model.jnt_dofadr[free])
@@ -236,25 +236,28 @@ class MujocoMultibodyEngine(_MujocoEngine):
         """Initial system CoM ``c`` from the hub origin [m] and its hub-frame rate ``c'``
         [m/s] from the initial hinge rates, from the compiled MuJoCo masses."""
         d = self._out_data
+        init = self.case.initial
         d.qpos[:] = self.model.qpos0
         d.qvel[:] = 0.0
-        d.qpos[self._panel_q] = [p.theta0 for p in self.sc.panels]
-        d.qvel[self._panel_v] = [p.theta_dot0 for p in self.sc.panels]
+        d.qpos[self._panel_q] = init.hinge_theta
+        d.qvel[self._panel_v] = init.hinge_theta_dot
         mujoco.mj_fwdPosition(self.model, d)
         return system_com(self.model, d)  # hub at the origin, identity attitude: B = N
 
     def initial_state(self) -> np.ndarray:
         m = self.model
+        init = self.case.initial
         c, c_rate = self.initial_com_B()
         qpos = m.qpos0.copy()
         qvel = np.zeros(m.nv)
-        qpos[self._hub_q : self._hub_q + 3] = self.r_CN_N0 - c
-        qpos[self._hub_q + 3 : self._hub_q + 7] = (1.0, 0.0, 0.0, 0.0)
-        qvel[self._hub_v : self._hub_v + 3] = self.v_CN_N0 - (np.cross(self.omega0_B, c) + c_rate)
-        qvel[self._hub_v + 3 : self._hub_v + 6] = self.omega0_B
-        qpos[self._panel_q] = [p.theta0 for p in self.sc.panels]
-        qvel[self._panel_v] = [p.theta_dot0 for p in self.sc.panels]
-        qvel[self._wheel_v] = [w.omega0 for w in self.sc.wheels]
+        r_B, v_B = hub_origin_state(init.r_CN_N, init.v_CN_N, init.sigma_BN, init.omega_BN_B, c, c_rate)
+        qpos[self._hub_q : self._hub_q + 3] = r_B
+        qpos[self._hub_q + 3 : self._hub_q + 7] = mrp_to_quaternion(init.sigma_BN)
+        qvel[self._hub_v : self._hub_v + 3] = v_B
+        qvel[self._hub_v + 3 : self._hub_v + 6] = init.omega_BN_B
+        qpos[self._panel_q] = init.hinge_theta
+        qvel[self._panel_v] = init.hinge_theta_dot
+        qvel[self._wheel_v] = init.wheel_speeds
         return np.concatenate([qpos, qvel])
 
     def invariants(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

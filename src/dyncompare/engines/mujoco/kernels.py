@@ -25,7 +25,8 @@ Compiled arguments (a tuple numba can type; every array is a live view into ``mj
 memory or a model constant)::
 
     (model_addr, data_addr, qpos, qvel, qacc, xipos, xmat, xfrc_applied, ctrl,
-     body_mass, mu, ctrl_value, torque_body, torque_B, quat_qpos, quat_dof, lin_qpos, lin_dof)
+     body_mass, mu, ctrl_value, torque_body, inp, quat_qpos, quat_dof, lin_qpos, lin_dof,
+     xpos, qfrc_applied, hub_body, wheel_act, hinge_dof, in_t, in_v, flags)
 """
 
 from __future__ import annotations
@@ -59,11 +60,21 @@ class KernelLayout:
     mu : float
         Gravitational parameter [m^3/s^2]; 0 turns gravity off.
     ctrl_value : ndarray, shape (nu,)
-        Actuator controls (motor torques [N m]).
+        Actuator controls (motor torques [N m]) held over the current step.
     torque_body : int
-        Body receiving the constant torque, -1 for none.
-    torque_B : ndarray, shape (3,)
-        That torque in the body frame [N m].
+        Body receiving the external torque, -1 for none (no torque at any time).
+    hub_body : int
+        Body receiving the external force (at the hub origin), -1 for none.
+    wheel_act : ndarray of int64, shape (n_w,)
+        Actuator index of each wheel motor.
+    hinge_dof : ndarray of int64, shape (n_p,)
+        ``qvel`` index of each panel hinge (hinge motor torques enter ``qfrc_applied``).
+    inp : ndarray, shape (n_w + n_p + 6,)
+        Inputs held over the current step: wheel torques, hinge torques, force, torque_B.
+    in_t, in_v : ndarray, shapes (K,), (K, n_w + n_p + 6)
+        The input schedule (:meth:`dyncompare.case.Inputs.packed`).
+    flags : ndarray, shape (3,)
+        ``[has_force, force_in_N, has_hinge_torque]`` as 0.0 / 1.0.
     """
 
     quat_qpos: np.ndarray
@@ -73,7 +84,13 @@ class KernelLayout:
     mu: float
     ctrl_value: np.ndarray
     torque_body: int
-    torque_B: np.ndarray
+    hub_body: int
+    wheel_act: np.ndarray
+    hinge_dof: np.ndarray
+    inp: np.ndarray
+    in_t: np.ndarray
+    in_v: np.ndarray
+    flags: np.ndarray
 
 
 def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayout) -> tuple:
@@ -95,11 +112,19 @@ def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayo
         float(layout.mu),
         np.ascontiguousarray(layout.ctrl_value, dtype=np.float64),
         int(layout.torque_body),
-        np.ascontiguousarray(layout.torque_B, dtype=np.float64),
+        layout.inp,
         layout.quat_qpos,
         layout.quat_dof,
         layout.lin_qpos,
         layout.lin_dof,
+        data.xpos,
+        data.qfrc_applied,
+        int(layout.hub_body),
+        layout.wheel_act,
+        layout.hinge_dof,
+        layout.in_t,
+        layout.in_v,
+        layout.flags,
     )
 
 
@@ -111,7 +136,8 @@ def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayo
 def compiled_rhs(t, y, args, ydot):
     """``dy/dt`` at ``(t, y)`` through MuJoCo's C API (see the module docstring)."""
     (m_addr, d_addr, qpos, qvel, qacc, xipos, xmat, xfrc, ctrl, body_mass, mu, ctrl_value,
-     torque_body, torque_B, quat_qpos, quat_dof, lin_qpos, lin_dof) = args  # fmt: skip
+     torque_body, inp, quat_qpos, quat_dof, lin_qpos, lin_dof, xpos, qfrc_applied, hub_body,
+     wheel_act, hinge_dof, in_t, in_v, flags) = args  # fmt: skip
     m = capi.as_voidptr(m_addr)
     d = capi.as_voidptr(d_addr)
     nq = qpos.shape[0]
@@ -137,13 +163,19 @@ def compiled_rhs(t, y, args, ydot):
                 xfrc[i, 0] = mass * gx
                 xfrc[i, 1] = mass * gy
                 xfrc[i, 2] = mass * gz
+    o = wheel_act.shape[0] + hinge_dof.shape[0]
     if torque_body >= 0:
         for r in range(3):
             xfrc[torque_body, 3 + r] = (
-                xmat[torque_body, 3 * r] * torque_B[0]
-                + xmat[torque_body, 3 * r + 1] * torque_B[1]
-                + xmat[torque_body, 3 * r + 2] * torque_B[2]
+                xmat[torque_body, 3 * r] * inp[o + 3]
+                + xmat[torque_body, 3 * r + 1] * inp[o + 4]
+                + xmat[torque_body, 3 * r + 2] * inp[o + 5]
             )
+    if flags[0] != 0.0:
+        _apply_hub_force(hub_body, inp[o : o + 3], flags[1] != 0.0, xpos, xipos, xmat, xfrc)
+    if flags[2] != 0.0:
+        for k in range(hinge_dof.shape[0]):
+            qfrc_applied[hinge_dof[k]] = inp[wheel_act.shape[0] + k]
     for i in range(ctrl.shape[0]):
         ctrl[i] = ctrl_value[i]
     capi.mj_fwdVelocity(m, d)
@@ -164,6 +196,41 @@ def compiled_rhs(t, y, args, ydot):
         ydot[a + 3] = 0.5 * (qw * wz + qx * wy - qy * wx)
     for i in range(nv):
         ydot[nq + i] = qacc[i]
+
+
+@jit(inline="always")
+def _apply_hub_force(hub, force, in_N, xpos, xipos, xmat, xfrc):
+    """Add a force applied at the hub origin to the hub's ``xfrc_applied`` (at its CoM):
+    the force in world axes, and the torque ``(x_B - x_com) x F``."""
+    if in_N:
+        fx, fy, fz = force[0], force[1], force[2]
+    else:
+        fx = xmat[hub, 0] * force[0] + xmat[hub, 1] * force[1] + xmat[hub, 2] * force[2]
+        fy = xmat[hub, 3] * force[0] + xmat[hub, 4] * force[1] + xmat[hub, 5] * force[2]
+        fz = xmat[hub, 6] * force[0] + xmat[hub, 7] * force[1] + xmat[hub, 8] * force[2]
+    ax = xpos[hub, 0] - xipos[hub, 0]
+    ay = xpos[hub, 1] - xipos[hub, 1]
+    az = xpos[hub, 2] - xipos[hub, 2]
+    xfrc[hub, 0] += fx
+    xfrc[hub, 1] += fy
+    xfrc[hub, 2] += fz
+    xfrc[hub, 3] += ay * fz - az * fy
+    xfrc[hub, 4] += az * fx - ax * fz
+    xfrc[hub, 5] += ax * fy - ay * fx
+
+
+@jit
+def compiled_pre_step(t, y, args):
+    """Latch the inputs held over the step starting at ``t`` [s] into ``inp`` and the wheel
+    motor controls (a switch within half a nanosecond of ``t`` counts as reached)."""
+    ctrl_value, inp, wheel_act, in_t, in_v = args[11], args[13], args[21], args[23], args[24]
+    k = 0
+    while k + 1 < in_t.shape[0] and in_t[k + 1] <= t + 0.5e-9:
+        k += 1
+    for i in range(inp.shape[0]):
+        inp[i] = in_v[k, i]
+    for i in range(wheel_act.shape[0]):
+        ctrl_value[wheel_act[i]] = inp[i]
 
 
 @jit
@@ -217,11 +284,17 @@ def reference_rhs(t: float, y: np.ndarray, args: ReferenceArgs, ydot: np.ndarray
             mass = float(m.body_mass[i])
             g = _gravity_py(lay.mu, float(d.xipos[i, 0]), float(d.xipos[i, 1]), float(d.xipos[i, 2]))
             d.xfrc_applied[i, 0:3] = (mass * g[0], mass * g[1], mass * g[2])
+    o = lay.wheel_act.shape[0] + lay.hinge_dof.shape[0]
     if lay.torque_body >= 0:
         R = d.xmat[lay.torque_body].reshape(3, 3)
-        tau = lay.torque_B
+        tau = lay.inp[o + 3 : o + 6]
         for r in range(3):
             d.xfrc_applied[lay.torque_body, 3 + r] = R[r, 0] * tau[0] + R[r, 1] * tau[1] + R[r, 2] * tau[2]
+    if lay.flags[0] != 0.0:
+        _apply_hub_force.py_func(lay.hub_body, lay.inp[o : o + 3], lay.flags[1] != 0.0, d.xpos, d.xipos,
+                                 d.xmat.reshape(-1, 9), d.xfrc_applied)
+    if lay.flags[2] != 0.0:
+        d.qfrc_applied[lay.hinge_dof] = lay.inp[lay.wheel_act.shape[0] : o]
     d.ctrl[:] = lay.ctrl_value
     mujoco.mj_fwdVelocity(m, d)
     if m.nu > 0:  # no actuators: qfrc_actuator stays zero
@@ -237,6 +310,14 @@ def reference_rhs(t: float, y: np.ndarray, args: ReferenceArgs, ydot: np.ndarray
         ydot[a + 2] = 0.5 * (qw * wy - qx * wz + qz * wx)
         ydot[a + 3] = 0.5 * (qw * wz + qx * wy - qy * wx)
     ydot[nq:] = d.qacc
+
+
+def reference_pre_step(t: float, y: np.ndarray, args: ReferenceArgs) -> None:
+    """Latch the inputs held over the step starting at ``t`` [s] (as :func:`compiled_pre_step`)."""
+    lay = args.layout
+    k = max(int(np.searchsorted(lay.in_t, t + 0.5e-9, side="right")) - 1, 0)
+    lay.inp[:] = lay.in_v[k]
+    lay.ctrl_value[lay.wheel_act] = lay.inp[: lay.wheel_act.shape[0]]
 
 
 def reference_post_step(y: np.ndarray, args: ReferenceArgs) -> int:

@@ -155,7 +155,7 @@ def multibody_spec(sc: Spacecraft) -> mujoco.MjSpec:
     hub.explicitinertial = True
     hub.mass = sc.hub.mass
     hub.ipos = sc.hub.r_BcB_B.tolist()
-    set_body_inertia(hub, sc.hub.inertia_Bc_B)
+    set_body_inertia(hub, sc.core_inertia)
 
     for w in sc.wheels:
         body = hub.add_body(name=w.name, pos=[0.0, 0.0, 0.0])

@@ -1,0 +1,58 @@
+"""Every scenario's JSON at the defaults is the one saved before the Case redesign, bit for bit.
+
+``tests/data/baseline/`` holds the JSON summaries written by the scenarios at their
+defaults before the library was rebuilt around :class:`~dyncompare.case.Case`. Every
+number must be identical; the only allowed differences are named here, each with the
+commit that introduced it and why.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from dyncompare.scenarios.registry import SCENARIOS
+
+BASELINE = Path(__file__).parent / "data" / "baseline"
+
+#: (scenario, JSON path) -> why it may differ from the baseline
+NAMED_CHANGES = {
+    ("scenarioCompareRwPanels", "/panel_theta_amplitude_rad"): (
+        "new key: the hinge amplitude the physics check needs (check takes the summary, not the trajectories)"
+    ),
+}
+IGNORED = {"provenance", "results_dir"}  # the run's environment and output folder
+
+
+def differences(old, new, path: str = "") -> list[str]:
+    """Paths where two JSON values differ (numbers compared exactly)."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        out = []
+        for key in sorted(set(old) | set(new)):
+            if key in IGNORED:
+                continue
+            if key not in old or key not in new:
+                out.append(f"{path}/{key}")
+            else:
+                out += differences(old[key], new[key], f"{path}/{key}")
+        return out
+    if isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
+        return [d for i, (a, b) in enumerate(zip(old, new)) for d in differences(a, b, f"{path}[{i}]")]
+    return [] if old == new and type(old) is type(new) else [path]
+
+
+def test_differences_finds_a_changed_number():
+    assert differences({"a": [1.0, 2.0]}, {"a": [1.0, 2.0000000000000004]}) == ["/a[1]"]
+    assert differences({"a": 1}, {"a": 1, "b": 2}) == ["/b"]
+
+
+@pytest.mark.parametrize("name", sorted(SCENARIOS))
+def test_json_at_defaults_is_unchanged(name, tmp_path):
+    baseline = BASELINE / f"{name}.json"
+    assert baseline.exists(), f"no baseline saved for {name}"
+    SCENARIOS[name].load().run(save_json=True, results_dir=tmp_path)
+    new = json.loads((tmp_path / f"{name}.json").read_text())
+    changed = [p for p in differences(json.loads(baseline.read_text()), new) if (name, p) not in NAMED_CHANGES]
+    assert not changed, f"{name}: values differ from the saved baseline at {changed[:20]}"
