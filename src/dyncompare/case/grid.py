@@ -115,6 +115,10 @@ class TimeGrid:
         """The same steps with recording off (the runtime protocol)."""
         return TimeGrid(self.dt, self.n_steps, 0, self.horizon_name, self.record_name)
 
+    def with_steps(self, n_steps: int) -> "TimeGrid":
+        """The first ``n_steps`` steps, recording off (a warm-up run)."""
+        return TimeGrid(self.dt, int(n_steps), 0, self.horizon_name, self.record_name)
+
     def every_step(self) -> "TimeGrid":
         """The same steps with every step recorded."""
         return TimeGrid(self.dt, self.n_steps, 1, self.horizon_name, self.record_name)

@@ -18,12 +18,15 @@ import tempfile
 _PROBE = r"""
 import json, time
 t0 = time.perf_counter()
+from dyncompare.runner import build_engine
 from dyncompare.scenarios import compare_orbit_multibody as mb
 out = {"import_s": time.perf_counter() - t0}
-for name, build in (("bsm", mb.build_bsm), ("mujoco", mb.build_mujoco)):
-    engine = build(True, record=False).engine
-    t = time.perf_counter(); engine.propagate(0.1, 10, 0); first = time.perf_counter() - t
-    t = time.perf_counter(); engine.propagate(0.1, 10, 0); second = time.perf_counter() - t
+case = mb.cases(mb.validate_parameters())["extended"]
+grid = case.grid.with_steps(10)
+for name in ("bsm", "mujoco"):
+    engine = build_engine(case, name)
+    t = time.perf_counter(); engine.propagate(grid); first = time.perf_counter() - t
+    t = time.perf_counter(); engine.propagate(grid); second = time.perf_counter() - t
     out[name] = {"first_call_s": first, "warm_call_s": second}
 print(json.dumps(out))
 """

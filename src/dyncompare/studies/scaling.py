@@ -12,15 +12,14 @@ from typing import Any
 
 import numpy as np
 
-from ..engines import PlannedRun
-from ..engines.bsm.engine import BsmEngine
-from ..engines.mujoco.engine import MujocoMultibodyEngine
+from ..case import Case, TimeGrid
 from ..plotting import PALETTE, new_figure, project_style
 from ..scenarios.common import ScenarioResult, summary_header
 from ..scenarios.parameters import Param, validate
+from ..runner import plan
+from ..scenarios.compare_rw_panels import validate_parameters as validate_free_flyer
+from ..scenarios.spacecraft_models import build_spacecraft, initial_state, inputs
 from ..spacecraft import HingedPanel, Spacecraft
-from ..scenarios.compare_orbit_multibody import validate_parameters as validate_multibody
-from ..scenarios.spacecraft_models import build_spacecraft
 from ..timing import machine_description, time_interleaved
 
 NAME = "benchmarkScaling"
@@ -56,48 +55,48 @@ def ring_dcm_HB(phi: float) -> np.ndarray:
 def ring_spacecraft(n_panels: int) -> Spacecraft:
     """Hub + wheels of the multibody scenarios (default parameters) with ``n_panels``
     of its panels equally spaced in azimuth."""
-    p = validate_multibody()
+    p = validate_free_flyer()
     base = build_spacecraft(p, False)
-    theta0 = math.radians(p["panel_theta0_deg"])
     panels = []
     for k in range(n_panels):
         phi = 2.0 * math.pi * k / n_panels
         r_H = p["panel_hinge_x"] * np.array([math.cos(phi), math.sin(phi), 0.0])
         panels.append(HingedPanel(f"panel_{k}", p["panel_mass"], p["panel_inertia"], p["panel_d"], p["panel_k"],
-                                  p["panel_c"], r_H, ring_dcm_HB(phi), theta0, 0.0))
+                                  p["panel_c"], r_H, ring_dcm_HB(phi)))
     return Spacecraft(base.hub, base.wheels, panels)
 
 
+def ring_case(n_panels: int, p: dict[str, Any]) -> Case:
+    """The ring spacecraft free floating (the free flyer's initial state and wheel torques),
+    ``n_steps`` steps of ``dt``, recorders off."""
+    q = validate_free_flyer()
+    sc = ring_spacecraft(n_panels)
+    return Case(sc, initial_state(q, sc, np.zeros(3), np.zeros(3)), TimeGrid(p["dt"], p["n_steps"], 0), None,
+                inputs(q, sc), name=f"ring of {n_panels} panels")
+
+
+def _basilisk_installed() -> bool:
+    try:
+        from ..reference import basilisk  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 def measure(p: dict[str, Any]) -> list[dict[str, Any]]:
-    """Median cost per step [s] of each engine for every panel count."""
+    """Median cost per step [s] of each engine for every panel count (setup not timed; each
+    Basilisk call builds and initialises a fresh run, whose propagation alone is timed)."""
     rows = []
-    zero = np.zeros(3)
-    omega0 = validate_multibody()["omega0_B"]
+    engines = ["bsm", "mujoco"]
+    if p["include_basilisk"] and _basilisk_installed():
+        engines += ["basilisk_bsm", "basilisk_mjscene"]
     for n in p["panel_counts"]:
-        sc = ring_spacecraft(n)
-        runs = {
-            "bsm": PlannedRun(BsmEngine(sc, 0.0, zero, zero, omega0_BN_B=omega0), p["dt"], p["n_steps"], 0),
-            "mujoco": PlannedRun(MujocoMultibodyEngine(sc, 0.0, zero, zero, omega0), p["dt"], p["n_steps"], 0),
-        }
-        calls = {k: r.execute for k, r in runs.items()}
-        if p["include_basilisk"]:
-            calls.update(_basilisk_calls(sc, omega0, p))
+        case = ring_case(n, p)
+        calls = {e: (plan(case, e, record=False).execute if not e.startswith("basilisk")
+                     else (lambda e=e: plan(case, e, record=False).execute().runtime_s)) for e in engines}
         med = time_interleaved(calls, p["timing_trials"])
         rows.append({"n_panels": n, **{f"{k}_s_per_step": v / p["n_steps"] for k, v in med.items()}})
     return rows
-
-
-def _basilisk_calls(sc: Spacecraft, omega0, p: dict[str, Any]) -> dict:
-    try:
-        from ..reference import basilisk
-    except ImportError:
-        return {}
-    zero = np.zeros(3)
-    # built once (setup not timed); each call propagates a fresh initialised run
-    return {
-        "basilisk_bsm": lambda: basilisk.run_spacecraft(sc, 0.0, zero, zero, omega0, p["dt"], p["n_steps"], 0).runtime_s,
-        "basilisk_mjscene": lambda: basilisk.run_mjscene(sc, 0.0, zero, zero, omega0, p["dt"], p["n_steps"], 0).runtime_s,
-    }
 
 
 def fit_exponent(n: np.ndarray, cost: np.ndarray, n_min: int = 4) -> tuple[float, float]:

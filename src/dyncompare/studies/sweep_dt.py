@@ -16,7 +16,7 @@ accumulated rounding of the ``T / dt`` steps takes over. :func:`detect_roundoff`
 slope from the largest steps down and marks where round-off takes over (the error stops
 decreasing, or leaves the fitted line by more than ``roundoff_factor``).
 
-Every ``(case, engine, dt)`` and every reference is one task (:func:`run_case`), run on
+Every ``(case, engine, dt)`` and every reference is one task (:func:`run_task`), run on
 dask.distributed worker processes (a ``LocalCluster`` by default, an existing cluster with
 ``scheduler``) or, with ``n_workers = 0``, in this process. The runtime of a task is the
 median propagation time of ``timing_trials`` runs with recorders off, after a one-step
@@ -40,24 +40,16 @@ from typing import Any
 import numpy as np
 
 from .. import metrics
+from ..case import Case
 from ..engines import PlannedRun
-from ..engines.bsm.engine import BsmEngine
-from ..engines.mujoco.engine import MujocoMultibodyEngine
 from ..io import atomic_write_text, json_text, write_csv_rows
 from ..plotting import LABELS, PALETTE, new_figure, project_style
 from ..orbits import MU_EARTH
 from ..scenarios import compare_orbit
-from ..scenarios.common import (
-    ScenarioResult,
-    initial_orbit_state,
-    kepler_truth,
-    orbit_elements,
-    orbit_period,
-    summary_header,
-)
-from ..scenarios.compare_orbit_multibody import validate_parameters as validate_multibody
+from ..runner import plan as plan_run
+from ..scenarios import registry
+from ..scenarios.common import ScenarioResult, kepler_truth, orbit_elements, orbit_period, summary_header
 from ..scenarios.parameters import Param, steps_per, validate
-from ..scenarios.spacecraft_models import build_spacecraft
 from ..timing import machine_description
 
 NAME = "sweepOrbitDt"
@@ -69,6 +61,12 @@ CASES = {
     "orbit": "Two-body orbit (point mass) against the analytic Kepler truth",
     "freeFloating": "Multibody free floating (hub, wheels, panels) against a fine-step reference",
     "orbitMultibody": "Multibody in orbit (extended) against a fine-step reference",
+}
+#: where each case comes from: (registered scenario, case label of its ``cases``)
+SOURCES = {
+    "orbit": ("scenarioCompareOrbit", "main"),
+    "freeFloating": ("scenarioCompareRwPanels", "main"),
+    "orbitMultibody": ("scenarioCompareOrbitMultibody", "extended"),
 }
 ERROR_UNITS = {"orbit": "m", "freeFloating": "rad", "orbitMultibody": "rad"}
 ERROR_LABELS = {
@@ -124,7 +122,7 @@ _MIN_DTS = 3
 
 __all__ = [
     "NAME", "PARAMETERS", "CASES", "CASE_TITLES", "ENGINES", "CASES_DIR", "CASE_FILE", "validate_parameters",
-    "fit_slope", "detect_roundoff", "folder_name", "plan", "assign_workers", "run_case", "case_error", "execute",
+    "fit_slope", "detect_roundoff", "folder_name", "plan", "assign_workers", "run_task", "case_of", "case_error", "execute",
     "summarize", "plot_results", "csv_text", "run",
 ]
 
@@ -320,30 +318,28 @@ def plan(p: dict[str, Any], trials: int | None = None) -> list[dict[str, Any]]:
     return specs
 
 
+def case_of(spec: dict[str, Any]) -> Case:
+    """The case of a task: the source scenario's case (:data:`SOURCES`) at the task's step
+    and sampling, on the task's grid (the scenario's parameters otherwise at their defaults)."""
+    scenario, label = SOURCES[spec["case"]]
+    module = registry.get(scenario).load()
+    overrides = {"dt": spec["dt"], "record_dt": spec["record_dt"]}
+    if "n_orbits" in {q.name for q in module.PARAMETERS}:
+        overrides["n_orbits"] = spec["orbit_n_orbits"]
+    case = module.cases(module.validate_parameters(**overrides))[label]
+    if spec["case"] == "orbit" and case.grid.n_steps != spec["n_steps"]:
+        raise RuntimeError(f"{spec['folder']}: planned {spec['n_steps']} steps, built {case.grid.n_steps}")
+    return case.with_grid(n_steps=spec["n_steps"], record_every=spec["record_every"])
+
+
 def _build(spec: dict[str, Any]) -> PlannedRun:
-    case, engine, dt = spec["case"], spec["engine"], spec["dt"]
-    if case == "orbit":
-        op = _orbit_params({"orbit_record_dt": spec["record_dt"], "orbit_n_orbits": spec["orbit_n_orbits"]}, dt)
-        planned = (compare_orbit.build_bsm if engine == "bsm" else compare_orbit.build_mujoco)(record=True, **op)
-    else:
-        p = validate_multibody()
-        if case == "freeFloating":
-            mu, r0, v0 = 0.0, np.zeros(3), np.zeros(3)
-        else:
-            mu = p["mu"]
-            r0, v0 = initial_orbit_state(mu, orbit_elements(p))
-        sc = build_spacecraft(p, True)
-        if engine == "bsm":
-            eng = BsmEngine(sc, mu, r0, v0, omega0_BN_B=p["omega0_B"])
-        else:
-            eng = MujocoMultibodyEngine(sc, mu, r0, v0, p["omega0_B"])
-        planned = PlannedRun(eng, dt, spec["n_steps"], spec["record_every"])
+    planned = plan_run(case_of(spec), spec["engine"])
     if planned.n_steps != spec["n_steps"] or planned.record_every != spec["record_every"]:
         raise RuntimeError(f"{spec['folder']}: planned {spec['n_steps']} steps, built {planned.n_steps}")
     return planned
 
 
-def run_case(spec: dict[str, Any]) -> dict[str, Any]:
+def run_task(spec: dict[str, Any]) -> dict[str, Any]:
     """Run one task in this process (a dask task): a one-step warm-up (JIT), the recorded
     run (samples for the error), then up to ``timing_trials`` recorders-off runs (runtime),
     stopping once ``timing_budget_s`` of propagation has been timed.
@@ -354,9 +350,9 @@ def run_case(spec: dict[str, Any]) -> dict[str, Any]:
     """
     start = time.perf_counter()
     planned = _build(spec)
-    PlannedRun(planned.engine, planned.dt, 1, 0).execute()  # compile / load the kernels
+    PlannedRun(planned.engine, planned.grid.with_steps(1)).execute()  # compile / load the kernels
     rec = planned.execute()
-    timed = PlannedRun(planned.engine, planned.dt, planned.n_steps, 0)
+    timed = PlannedRun(planned.engine, planned.grid.unrecorded())
     trials: list[float] = []
     while len(trials) < spec["timing_trials"] and (not trials or sum(trials) < spec["timing_budget_s"]):
         trials.append(timed.execute().runtime_s)
@@ -489,7 +485,7 @@ def assign_workers(specs: list[dict[str, Any]], workers: list[str]) -> list[str]
 def _run_in_process(specs, callback) -> dict[str, Any]:
     start = time.perf_counter()
     for spec in specs:
-        callback(run_case(spec))
+        callback(run_task(spec))
     return {"wall_time_s": time.perf_counter() - start, "startup_s": 0.0, "workers": 0, "mode": "in_process"}
 
 
@@ -518,7 +514,7 @@ def _run_dask(specs, n_workers: int, scheduler: str | None, callback) -> dict[st
         t0 = time.perf_counter()
         tag = uuid.uuid4().hex[:8]
         # placement is a preference (loose): a task still runs if its worker is gone
-        futures = [client.submit(run_case, s, key=f"{NAME}-{s['folder']}-{s['role']}-{tag}", pure=False,
+        futures = [client.submit(run_task, s, key=f"{NAME}-{s['folder']}-{s['role']}-{tag}", pure=False,
                                  priority=len(specs) - i, workers=[w], allow_other_workers=True)
                    for i, (s, w) in enumerate(zip(specs, assign_workers(specs, addresses)))]
         for _, res in as_completed(futures, with_results=True):
