@@ -80,6 +80,7 @@ except ImportError as _exc:  # pragma: no cover - exercised only without bsk
 from ..attitude import dcm_to_quaternion, mrp_shadow
 from ..checks import gravitational_parameter as _mu
 from ..checks import vec3 as _vec
+from ..case import Case, TimeGrid, hub_origin_state
 from ..engines.base import Trajectory
 from ..spacecraft.description import Spacecraft
 
@@ -178,6 +179,22 @@ def _grid(dt: float, n_steps: int, record_every: int) -> _Grid:
     if isinstance(record_every, bool) or int(record_every) != record_every or record_every < 0:
         raise ValueError(f"record_every must be an integer >= 0 (0: final state only), got {record_every!r}")
     return _Grid(dt_ns, int(n_steps), int(record_every))
+
+
+def _case_grid(case: Case, grid: TimeGrid | None) -> _Grid:
+    g = case.grid if grid is None else grid
+    return _grid(g.dt, g.n_steps, g.record_every)
+
+
+def _constant_inputs(case: Case, engine: str, hinge_torque: bool = True) -> np.ndarray:
+    """The case's inputs as one row (wheel torques, hinge torques, force, torque_B);
+    ``ValueError`` for what this adapter cannot give Basilisk."""
+    inputs = case.inputs
+    if not inputs.is_constant:
+        raise ValueError(f"{engine}: the Basilisk adapter takes constant inputs only (the case has a schedule)")
+    if not hinge_torque and not inputs.hinge_torque.is_zero:
+        raise ValueError(f"{engine}: hinge motor torques are not wired into Basilisk's MJScene by this adapter")
+    return inputs.packed()[1][0]
 
 
 def _col(v) -> list[list[float]]:
@@ -300,52 +317,30 @@ def _earth(mu: float):
 # --------------------------------------------------------------------------------------
 
 
-def build_spacecraft(
-    sc: Spacecraft,
-    mu: float,
-    r_CN_N0,
-    v_CN_N0,
-    omega0_B,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-    translational_only: bool = False,
-    *,
-    wheel_transverse: str = "factory",
-) -> BasiliskRun:
-    """Build Basilisk's back-substitution ``spacecraft.Spacecraft`` from ``sc``.
+def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transverse: str = "factory") -> BasiliskRun:
+    """Build Basilisk's back-substitution ``spacecraft.Spacecraft`` of a case.
 
     Parameters
     ----------
-    sc : Spacecraft
-        The one description. Hub: ``mHub = hub.mass``, ``IHubPntBc_B =
-        sc.bsm_hub_inertia`` (core + every wheel tensor, the balanced wheels add no
-        mass or inertia of their own), ``r_BcB_B``. Wheels: balanced
-        ``reactionWheelStateEffector`` via ``simIncludeRW.rwFactory`` (axis, ``Js = js``,
-        initial speed, no torque limits, no friction), driven by one constant
-        ``ArrayMotorTorqueMsg`` written before start (so the torque acts from t = 0,
-        physics.md section 3). Panels: one ``hingedRigidBodyStateEffector`` each.
-        ``external_torque_B`` (if non-zero): ``extForceTorque.extTorquePntB_B``.
-    mu : float
-        Gravitational parameter [m^3/s^2]; point-mass central body at the origin
-        (``gravBodyFactory`` Earth with ``mu`` overridden). 0: no gravity.
-    r_CN_N0, v_CN_N0 : array_like (3,)
-        Initial *system centre of mass* position [m] and velocity [m/s], inertial
-        (``hub.r_CN_NInit``, ``hub.v_CN_NInit``; Basilisk moves the hub origin by the
-        initial CoM offset itself).
-    omega0_B : array_like (3,)
-        Initial hub rate in B [rad/s]; initial attitude is the identity.
-    dt : float
-        Task period = RK4 step [s] (integer nanoseconds).
-    n_steps : int
-        Number of steps; stop time ``n_steps * dt``.
-    record_every : int
-        Ticks between samples, t = 0 included; 0 records only the final state (no
-        recorders, as the runtime protocol wants).
-    translational_only : bool
-        Basilisk's ``pointMassTranslationalOnly`` (scenarioCompareOrbit): only position
-        and velocity are states. Requires a spacecraft without wheels, panels or
-        external torque, and ``r_BcB_B = 0``.
+    case : Case
+        Hub: ``mHub = hub.mass``, ``IHubPntBc_B = sc.bsm_hub_inertia`` (core + every
+        wheel tensor; the balanced wheels add no mass or inertia of their own),
+        ``r_BcB_B``; ``r_CN_NInit``, ``v_CN_NInit`` = the case's system-CoM state (Basilisk
+        moves the hub origin by the initial CoM offset itself), ``sigma_BNInit``,
+        ``omega_BN_BInit``. Wheels: balanced ``reactionWheelStateEffector`` via
+        ``simIncludeRW.rwFactory`` (axis, ``Js = js``, the case's initial speed, a finite
+        ``wheel_torque_max`` as ``useMaxTorque``/``maxTorque``, no friction), driven by one
+        constant ``ArrayMotorTorqueMsg`` written before start (the torque acts from t = 0).
+        Panels: one ``hingedRigidBodyStateEffector`` each (initial angle and rate of the
+        case; a hinge motor torque through its ``motorTorqueInMsg``). External force and
+        torque: ``extForceTorque`` (``extForce_N`` or ``extForce_B``, ``extTorquePntB_B``).
+        Point-mass gravity at the origin (``gravBodyFactory`` Earth with ``mu``
+        overridden) when the case has gravity. ``translational_only``: Basilisk's
+        ``pointMassTranslationalOnly``.
+    grid : TimeGrid, optional
+        Steps and sampling (default the case's): task period = RK4 step in integer
+        nanoseconds, ``n_steps`` ticks, a sample every ``record_every`` ticks with t = 0
+        included; 0 records only the final state (no recorders: the runtime protocol).
     wheel_transverse : {"factory", "description"}
         Wheel transverse inertia handed to Basilisk: the factory's ``Jt = Jg = Js/2``
         (what the reference scripts use) or each wheel's ``jt``. The balanced wheel model
@@ -356,23 +351,18 @@ def build_spacecraft(
     BasiliskRun
         ``execute()`` gives a :class:`Trajectory` with ``engine="basilisk_bsm"``.
     """
-    grid = _grid(dt, n_steps, record_every)
-    mu = _mu(mu)
-    r0 = _vec("r_CN_N0", r_CN_N0)
-    v0 = _vec("v_CN_N0", v_CN_N0)
-    w0 = _vec("omega0_B", omega0_B)
+    grid = _case_grid(case, grid)
+    sc, mu, init = case.spacecraft, case.mu, case.initial
+    translational_only = case.translational_only
     if wheel_transverse not in ("factory", "description"):
         raise ValueError(f"wheel_transverse must be 'factory' or 'description', got {wheel_transverse!r}")
-    torque = np.asarray(sc.external_torque_B, float)
-    if translational_only:
-        if sc.wheels or sc.panels:
-            raise ValueError("translational_only needs a spacecraft without wheels or panels (state effectors)")
-        if np.any(torque != 0):
-            raise ValueError("translational_only ignores torques: external_torque_B must be zero")
-        if np.any(sc.hub.r_BcB_B != 0):
-            raise ValueError("translational_only needs r_BcB_B = 0")
+    u = _constant_inputs(case, "basilisk_bsm")
+    n_w, n_p = len(sc.wheels), len(sc.panels)
+    torque = u[n_w + n_p + 3 : n_w + n_p + 6]
+    force = u[n_w + n_p : n_w + n_p + 3]
     if len(sc.wheels) > len(messaging.ArrayMotorTorqueMsgPayload().motorTorque):
         raise ValueError("too many reaction wheels for Basilisk's motor-torque message")
+    r0, v0, w0 = init.r_CN_N, init.v_CN_N, init.omega_BN_B
 
     sim = _new_sim(grid)
     h: dict[str, Any] = {}
@@ -386,7 +376,7 @@ def build_spacecraft(
     sco.hub.IHubPntBc_B = np.asarray(sc.bsm_hub_inertia, float).tolist()
     sco.hub.r_CN_NInit = _col(r0)
     sco.hub.v_CN_NInit = _col(v0)
-    sco.hub.sigma_BNInit = _col(np.zeros(3))
+    sco.hub.sigma_BNInit = _col(init.sigma_BN)
     sco.hub.omega_BN_BInit = _col(w0)
     sim.AddModelToTask(_TASK, sco)  # first: the dynamics integrate before the other modules run
     integrator = svIntegrators.svIntegratorRK4(sco)
@@ -397,26 +387,29 @@ def build_spacecraft(
     if sc.wheels:
         rw_effector = reactionWheelStateEffector.ReactionWheelStateEffector()
         factory = simIncludeRW.rwFactory()
-        for w in sc.wheels:
+        limits = case.inputs.wheel_torque_max
+        for w, omega0, limit in zip(sc.wheels, init.wheel_speeds, limits):
             rw = factory.create(
                 "custom",
                 [float(x) for x in w.spin_axis_B],
                 Js=float(w.js),
                 Omega=0.0,  # the factory takes RPM; the exact rad/s value is set below
                 rWB_B=[0.0, 0.0, 0.0],
-                useMaxTorque=False,
+                useMaxTorque=bool(np.isfinite(limit)),
                 useMinTorque=False,
             )
-            rw.Omega = float(w.omega0)  # [rad/s] relative to the hub
+            if np.isfinite(limit):
+                rw.u_max = float(limit)
+            rw.Omega = float(omega0)  # [rad/s] relative to the hub
             if wheel_transverse == "description":
                 rw.Jt = float(w.jt)
                 rw.Jg = float(w.jt)
         factory.addToSpacecraft("rw", rw_effector, sco)
         sim.AddModelToTask(_TASK, rw_effector)
         n_max = len(messaging.ArrayMotorTorqueMsgPayload().motorTorque)
-        u = [float(w.motor_torque) for w in sc.wheels]
+        u_w = [float(x) for x in case.inputs.wheel_torque.values[0]]  # Basilisk clamps with useMaxTorque
         cmd = messaging.ArrayMotorTorqueMsg()
-        cmd.write(messaging.ArrayMotorTorqueMsgPayload(motorTorque=u + [0.0] * (n_max - len(u))))
+        cmd.write(messaging.ArrayMotorTorqueMsgPayload(motorTorque=u_w + [0.0] * (n_max - len(u_w))))
         rw_effector.rwMotorCmdInMsg.subscribeTo(cmd)
         h.update(rw_effector=rw_effector, rw_factory=factory, rw_cmd_msg=cmd)
 
@@ -426,7 +419,8 @@ def build_spacecraft(
         h.update(grav_factory=grav_factory, earth=earth)
 
     panels = []
-    for p in sc.panels:
+    hinge_msgs = []
+    for k, p in enumerate(sc.panels):
         hp = hingedRigidBodyStateEffector.HingedRigidBodyStateEffector()
         hp.ModelTag = f"panel{len(panels)}"
         hp.mass = float(p.mass)
@@ -436,17 +430,29 @@ def build_spacecraft(
         hp.c = float(p.c)
         hp.r_HB_B = _col(p.r_HB_B)
         hp.dcm_HB = np.asarray(p.dcm_HB, float).tolist()
-        hp.thetaInit = float(p.theta0)
-        hp.thetaDotInit = float(p.theta_dot0)
+        hp.thetaInit = float(init.hinge_theta[k])
+        hp.thetaDotInit = float(init.hinge_theta_dot[k])
+        if u[n_w + k] != 0.0:
+            msg = messaging.ArrayMotorTorqueMsg()
+            msg.write(messaging.ArrayMotorTorqueMsgPayload(motorTorque=[float(u[n_w + k])]))
+            hp.motorTorqueInMsg.subscribeTo(msg)
+            hinge_msgs.append(msg)
         sco.addStateEffector(hp)
         sim.AddModelToTask(_TASK, hp)
         panels.append(hp)
     h["panels"] = panels
+    h["hinge_msgs"] = hinge_msgs
 
-    if np.any(torque != 0):
+    if np.any(torque != 0) or np.any(force != 0):
         ext = extForceTorque.ExtForceTorque()
         ext.ModelTag = "externalTorque"
-        ext.extTorquePntB_B = _col(torque)
+        if np.any(torque != 0):
+            ext.extTorquePntB_B = _col(torque)
+        if np.any(force != 0):
+            if case.inputs.force_frame == "N":
+                ext.extForce_N = _col(force)
+            else:
+                ext.extForce_B = _col(force)
         sco.addDynamicEffector(ext)
         sim.AddModelToTask(_TASK, ext)
         h["ext_torque"] = ext
@@ -507,19 +513,8 @@ def build_spacecraft(
     return BasiliskRun("basilisk_bsm", sim, grid.stop_ns, h, collect, info={"dt_ns": grid.dt_ns})
 
 
-def run_spacecraft(
-    sc: Spacecraft,
-    mu: float,
-    r_CN_N0,
-    v_CN_N0,
-    omega0_B,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-    translational_only: bool = False,
-    **kwargs,
-) -> Trajectory:
-    """Propagate ``sc`` with Basilisk's ``spacecraft.Spacecraft`` (BSM) and return the
+def run_spacecraft(case: Case, grid: TimeGrid | None = None, **kwargs) -> Trajectory:
+    """Propagate a case with Basilisk's ``spacecraft.Spacecraft`` (BSM) and return the
     :class:`Trajectory` (``engine="basilisk_bsm"``).
 
     Parameters are those of :func:`build_spacecraft`. Outputs: ``r_CN_N``/``v_CN_N``
@@ -527,13 +522,11 @@ def run_spacecraft(
     short set, switching after each step), ``omega_BN_B`` [rad/s], ``wheel_speeds``
     [rad/s] relative to the hub, ``panel_theta`` [rad], ``panel_theta_dot`` [rad/s],
     ``mrp_switches``; ``extras["r_BN_N"]``, ``extras["v_BN_N"]`` hub origin;
-    ``final`` the one-sample trajectory at ``n_steps * dt`` (also when that is off the
+    ``final`` the one-sample trajectory at the end of the grid (also when that is off the
     sampling grid). Sample times are ``t_ns / 1e9``. ``translational_only`` gives
     ``sigma_BN = omega_BN_B = None``.
     """
-    return build_spacecraft(
-        sc, mu, r_CN_N0, v_CN_N0, omega0_B, dt, n_steps, record_every, translational_only, **kwargs
-    ).execute()
+    return build_spacecraft(case, grid, **kwargs).execute()
 
 
 # --------------------------------------------------------------------------------------
@@ -622,7 +615,7 @@ def mjcf_from_spacecraft(sc: Spacecraft) -> str:
         "  <worldbody>",
         '    <body name="hub">',
         "      <freejoint/>",
-        f'      <inertial pos="{_fs(hub.r_BcB_B)}" mass="{_f(hub.mass)}" {_inertial_attrs(hub.inertia_Bc_B)}/>',
+        f'      <inertial pos="{_fs(hub.r_BcB_B)}" mass="{_f(hub.mass)}" {_inertial_attrs(sc.core_inertia)}/>',
     ]
     for name, w in zip(wheel_names, sc.wheels):
         lines += [
@@ -677,9 +670,9 @@ def mjcf_point_mass(mass: float, inertia_diag) -> str:
     )
 
 
-def mjscene_initial_hub_state(sc: Spacecraft, r_CN_N0, v_CN_N0, omega0_B):
-    """Hub-origin state of the MuJoCo free joint for a given system-CoM state
-    (physics.md section 7.8), identity initial attitude.
+def mjscene_initial_hub_state(case: Case):
+    """Hub-origin state of the MuJoCo free joint for the case's system-CoM state
+    (physics.md section 7.8), by :func:`dyncompare.case.hub_origin_state`.
 
     ``c`` is the system CoM from the hub origin with the MuJoCo masses (wheels included)
     at the initial deflections; ``c'`` its hub-frame rate from the initial hinge rates.
@@ -687,18 +680,16 @@ def mjscene_initial_hub_state(sc: Spacecraft, r_CN_N0, v_CN_N0, omega0_B):
     Returns
     -------
     r_BN_N, v_BN_N, c_B : ndarray (3,)
-        ``r_BN_N = r_CN_N0 - c`` [m], ``v_BN_N = v_CN_N0 - omega0 x c - c'`` [m/s], ``c`` [m].
+        Hub-origin position [m] and velocity [m/s], and ``c`` [m].
     """
-    r0 = _vec("r_CN_N0", r_CN_N0)
-    v0 = _vec("v_CN_N0", v_CN_N0)
-    w0 = _vec("omega0_B", omega0_B)
-    c = sc.system_com_B(include_wheels=True)
-    r_B = r0 - c
-    v_B = v0 - np.cross(w0, c)
-    if any(p.theta_dot0 != 0 for p in sc.panels):
-        m_total = sc.hub.mass + sum(w.mass for w in sc.wheels) + sum(p.mass for p in sc.panels)
-        c_prime = sum(p.mass * p.d * p.theta_dot0 * p.dcm_SB(p.theta0)[2] for p in sc.panels) / m_total
-        v_B = v_B - c_prime
+    sc, init = case.spacecraft, case.initial
+    c = sc.system_com_B(init.hinge_theta, include_wheels=True)
+    m_total = sc.hub.mass + sum(w.mass for w in sc.wheels) + sum(p.mass for p in sc.panels)
+    c_prime = np.zeros(3)
+    for p, th, thd in zip(sc.panels, init.hinge_theta, init.hinge_theta_dot):
+        if thd != 0:
+            c_prime = c_prime + p.mass * p.d * thd * p.dcm_SB(th)[2] / m_total
+    r_B, v_B = hub_origin_state(init.r_CN_N, init.v_CN_N, init.sigma_BN, init.omega_BN_B, c, c_prime)
     return r_B, v_B, c
 
 
@@ -775,28 +766,19 @@ def _run_in_worker(builder: str, args: tuple, kwargs: dict) -> Trajectory:
     return payload
 
 
-def build_mjscene(
-    sc: Spacecraft,
-    mu: float,
-    r_CN_N0,
-    v_CN_N0,
-    omega0_B,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-) -> BasiliskRun | _IsolatedRun:
-    """Build Basilisk's ``MJScene`` of ``sc`` (MJCF of :func:`mjcf_from_spacecraft`).
+def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _IsolatedRun:
+    """Build Basilisk's ``MJScene`` of a case (MJCF of :func:`mjcf_from_spacecraft`).
 
     ``extraEoMCall = True`` and ``highOrderAttitudeIntegration = True`` (set before
-    initialization), ``svIntegratorRK4``; wheel motor torques through each motor's
-    ``SingleActuatorMsg`` (constant, read inside every derivative evaluation);
-    ``external_torque_B`` (if non-zero) through a torque actuator at the hub origin site
-    (body axes); gravity (``mu > 0``) through ``gravBodyFactory().addBodiesTo(scene)``,
-    which creates one ``NBodyGravity`` with every body as a target (each body's weight at
-    its own CoM); ``MJSystemCoM`` after the scene in the same task for the system CoM.
-    Initial state per :func:`mjscene_initial_hub_state`: hub origin at ``r_CN_N0 - c``,
-    velocity ``v_CN_N0 - omega0 x c``, rate ``omega0_B``, hinges at ``theta0`` /
-    ``theta_dot0``, wheels at ``omega0``.
+    initialization), ``svIntegratorRK4``; wheel motor torques (clamped to the case's
+    limits) through each motor's ``SingleActuatorMsg`` (constant, read inside every
+    derivative evaluation); the external torque through a torque actuator and the external
+    force through a force actuator at the hub origin site; gravity (when the case has it)
+    through ``gravBodyFactory().addBodiesTo(scene)``, which creates one ``NBodyGravity``
+    with every body as a target (each body's weight at its own CoM); ``MJSystemCoM`` after
+    the scene in the same task for the system CoM. Initial state per
+    :func:`mjscene_initial_hub_state`, the case's attitude and rate, hinge angles and rates,
+    wheel speeds. Hinge motor torques are not wired (``ValueError``).
 
     Parameters are those of :func:`build_spacecraft` (no ``translational_only``).
 
@@ -812,15 +794,20 @@ def build_mjscene(
         ``extras``: ``r_BN_N``/``v_BN_N`` of the hub origin site and the MRP as published
         (``sigma_BN_published``, possibly the long set).
     """
-    grid = _grid(dt, n_steps, record_every)
-    mu = _mu(mu)
-    r_B0, v_B0, c_B = mjscene_initial_hub_state(sc, r_CN_N0, v_CN_N0, omega0_B)
-    w0 = _vec("omega0_B", omega0_B)
+    if case.translational_only:
+        return build_mjscene_point_mass(case, grid)
+    grid_ns = _case_grid(case, grid)
+    sc, mu, init = case.spacecraft, case.mu, case.initial
+    u = _constant_inputs(case, "basilisk_mjscene", hinge_torque=False)
+    n_w, n_p = len(sc.wheels), len(sc.panels)
+    r_B0, v_B0, c_B = mjscene_initial_hub_state(case)
+    w0 = init.omega_BN_B
     wheel_names, panel_names = mjscene_names(sc)
     xml = mjcf_from_spacecraft(sc)
     if not mjscene_in_process():
-        args = (sc, mu, r_CN_N0, v_CN_N0, omega0_B, dt, n_steps, record_every)
-        return _IsolatedRun("basilisk_mjscene", grid.stop_ns, "build_mjscene", args, info={"mjcf": xml, "isolated": True})
+        return _IsolatedRun("basilisk_mjscene", grid_ns.stop_ns, "build_mjscene", (case, grid),
+                            info={"mjcf": xml, "isolated": True})
+    grid = grid_ns
     mujoco, MJSystemCoM = _mujoco_modules()
 
     sim = _new_sim(grid)
@@ -836,21 +823,30 @@ def build_mjscene(
     h.update(scene=scene, integrator=integrator, hub=hub)
 
     motor_msgs = []
-    for name, w in zip(wheel_names, sc.wheels):
+    for k, name in enumerate(wheel_names):
         actuator = scene.getSingleActuator(name)
         msg = messaging.SingleActuatorMsg()
-        msg.write(messaging.SingleActuatorMsgPayload(input=float(w.motor_torque)))
+        msg.write(messaging.SingleActuatorMsgPayload(input=float(u[k])))
         actuator.actuatorInMsg.subscribeTo(msg)
         motor_msgs.append((actuator, msg))
     h["motor_msgs"] = motor_msgs
 
-    torque = np.asarray(sc.external_torque_B, float)
+    torque = u[n_w + n_p + 3 : n_w + n_p + 6]
     if np.any(torque != 0):
         t_act = scene.addTorqueActuator("externalTorque", hub.getOrigin())
         t_msg = messaging.TorqueAtSiteMsg()
         t_msg.write(messaging.TorqueAtSiteMsgPayload(torque_S=[float(x) for x in torque]))
         t_act.torqueInMsg.subscribeTo(t_msg)
         h["ext_torque"] = (t_act, t_msg)
+    force = u[n_w + n_p : n_w + n_p + 3]
+    if np.any(force != 0):
+        if case.inputs.force_frame != "B":
+            raise ValueError("basilisk_mjscene: the adapter applies an external force in hub axes (force_frame 'B') only")
+        f_act = scene.addForceActuator("externalForce", hub.getOrigin())
+        f_msg = messaging.ForceAtSiteMsg()
+        f_msg.write(messaging.ForceAtSiteMsgPayload(force_S=[float(x) for x in force]))
+        f_act.forceInMsg.subscribeTo(f_msg)
+        h["ext_force"] = (f_act, f_msg)
 
     if mu > 0:
         grav_factory, earth = _earth(mu)
@@ -875,15 +871,17 @@ def build_mjscene(
 
     sim.InitializeSimulation()
     # initial conditions after initialization (the compiled qpos0/qvel0 are overwritten)
-    for joint, p in zip(panel_joints, sc.panels):
-        joint.setPosition(float(p.theta0))
-        if p.theta_dot0 != 0:
-            joint.setVelocity(float(p.theta_dot0))
-    for joint, w in zip(wheel_joints, sc.wheels):
-        if w.omega0 != 0:
-            joint.setVelocity(float(w.omega0))
+    for joint, th, thd in zip(panel_joints, init.hinge_theta, init.hinge_theta_dot):
+        joint.setPosition(float(th))
+        if thd != 0:
+            joint.setVelocity(float(thd))
+    for joint, omega in zip(wheel_joints, init.wheel_speeds):
+        if omega != 0:
+            joint.setVelocity(float(omega))
     hub.setPosition([float(x) for x in r_B0])
     hub.setVelocity([float(x) for x in v_B0])
+    if np.any(init.sigma_BN != 0):
+        hub.setAttitude([float(x) for x in init.sigma_BN])
     hub.setAttitudeRate([float(x) for x in w0])
 
     def collect_one(run: BasiliskRun, final: bool) -> Trajectory:
@@ -924,58 +922,28 @@ def build_mjscene(
     )
 
 
-def run_mjscene(
-    sc: Spacecraft,
-    mu: float,
-    r_CN_N0,
-    v_CN_N0,
-    omega0_B,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-) -> Trajectory:
-    """Propagate ``sc`` with Basilisk's ``MJScene`` and return the :class:`Trajectory`
+def run_mjscene(case: Case, grid: TimeGrid | None = None) -> Trajectory:
+    """Propagate a case with Basilisk's ``MJScene`` and return the :class:`Trajectory`
     (``engine="basilisk_mjscene"``); see :func:`build_mjscene`."""
-    return build_mjscene(sc, mu, r_CN_N0, v_CN_N0, omega0_B, dt, n_steps, record_every).execute()
+    return build_mjscene(case, grid).execute()
 
 
-def build_mjscene_point_mass(
-    mass: float,
-    inertia_diag,
-    mu: float,
-    r_N0,
-    v_N0,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-) -> BasiliskRun | _IsolatedRun:
-    """Build the ``MJScene`` of scenarioCompareOrbit: one body on three slide joints
-    (:func:`mjcf_point_mass`), ``extraEoMCall = True``, ``svIntegratorRK4``, gravity via
-    ``gravBodyFactory().addBodiesTo(scene)`` (``mu > 0``), recorded at the body's CoM site.
-
-    Parameters
-    ----------
-    mass : float
-        [kg].
-    inertia_diag : array_like (3,)
-        Principal inertia [kg m^2] (carried by the body, irrelevant to translation).
-    mu : float
-        [m^3/s^2]; 0: no gravity.
-    r_N0, v_N0 : array_like (3,)
-        Initial position [m] and velocity [m/s].
-    dt, n_steps, record_every
-        As in :func:`build_spacecraft`.
+def build_mjscene_point_mass(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _IsolatedRun:
+    """Build the ``MJScene`` of a ``translational_only`` case: one body on three slide
+    joints (:func:`mjcf_point_mass`, the hub's mass and principal inertia),
+    ``extraEoMCall = True``, ``svIntegratorRK4``, gravity via
+    ``gravBodyFactory().addBodiesTo(scene)`` when the case has it, recorded at the body's
+    CoM site. Parameters are those of :func:`build_spacecraft`.
     """
-    grid = _grid(dt, n_steps, record_every)
-    mu = _mu(mu)
-    r0 = _vec("r_N0", r_N0)
-    v0 = _vec("v_N0", v_N0)
-    xml = mjcf_point_mass(mass, inertia_diag)
+    time_grid = grid
+    grid = _case_grid(case, time_grid)
+    mu = case.mu
+    r0, v0 = case.initial.r_CN_N, case.initial.v_CN_N
+    hub = case.spacecraft.hub
+    xml = mjcf_point_mass(hub.mass, np.diag(hub.inertia_Bc_B))
     if not mjscene_in_process():
-        args = (mass, inertia_diag, mu, r_N0, v_N0, dt, n_steps, record_every)
-        return _IsolatedRun(
-            "basilisk_mjscene", grid.stop_ns, "build_mjscene_point_mass", args, info={"mjcf": xml, "isolated": True}
-        )
+        return _IsolatedRun("basilisk_mjscene", grid.stop_ns, "build_mjscene_point_mass", (case, time_grid),
+                            info={"mjcf": xml, "isolated": True})
     mujoco, _ = _mujoco_modules()
 
     sim = _new_sim(grid)
@@ -1015,17 +983,8 @@ def build_mjscene_point_mass(
     return BasiliskRun("basilisk_mjscene", sim, grid.stop_ns, h, collect, info={"dt_ns": grid.dt_ns, "mjcf": xml})
 
 
-def run_mjscene_point_mass(
-    mass: float,
-    inertia_diag,
-    mu: float,
-    r_N0,
-    v_N0,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-) -> Trajectory:
-    """Propagate the scenarioCompareOrbit point mass with ``MJScene`` and return the
+def run_mjscene_point_mass(case: Case, grid: TimeGrid | None = None) -> Trajectory:
+    """Propagate a ``translational_only`` case with ``MJScene`` and return the
     :class:`Trajectory` (``engine="basilisk_mjscene"``, no attitude); see
     :func:`build_mjscene_point_mass`."""
-    return build_mjscene_point_mass(mass, inertia_diag, mu, r_N0, v_N0, dt, n_steps, record_every).execute()
+    return build_mjscene_point_mass(case, grid).execute()

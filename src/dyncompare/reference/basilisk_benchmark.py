@@ -1,10 +1,11 @@
 """Side-by-side runtime of our engines and Basilisk's C++ engines on the same work.
 
-Per case (scenarioCompareOrbit, scenarioCompareOrbitMultibody compact and extended, at
-the given parameters): our BSM, Basilisk ``spacecraft``, our MuJoCo engine, Basilisk
-``MJScene``, all on RK4 with the same step and horizon, recorders off, setup excluded,
-one warm-up, interleaved trials, median (the runtime protocol of scenarios.md). Written
-to ``results/basilisk_runtime.csv`` with the machine description beside it.
+Every timed case of every registered scenario (``TIMED`` of the scenario module: the
+cases of its runtime table), at the given parameters: our BSM, Basilisk ``spacecraft``,
+our MuJoCo engine, Basilisk ``MJScene``, all built from the one case by the runner, on RK4
+with the same step and horizon, recorders off, setup excluded, one warm-up, interleaved
+trials, median (the runtime protocol of scenarios.md). Written to
+``results/basilisk_runtime.csv`` with the machine description beside it.
 """
 
 from __future__ import annotations
@@ -15,57 +16,40 @@ from typing import Any
 
 from ..io import ResultSet, json_text
 from ..paths import resolve_results_dir
-from ..scenarios import compare_orbit, compare_orbit_multibody
+from ..runner import plan
+from ..scenarios.registry import SCENARIOS
 from ..timing import machine_description, time_interleaved
-from . import basilisk
 
 HEADER = ["Case", "BSM (ours) [s]", "Basilisk spacecraft [s]", "MuJoCo (ours) [s]", "Basilisk MJScene [s]",
           "Speedup BSM (Basilisk/ours)", "Speedup MuJoCo (MJScene/ours)"]
+ENGINES = ("bsm", "basilisk_bsm", "mujoco", "basilisk_mjscene")
 
 
-def _orbit_calls(params: dict[str, Any]) -> tuple[str, dict]:
-    b = compare_orbit.build_bsm(record=False, **params)
-    m = compare_orbit.build_mujoco(record=False, **params)
-    p = compare_orbit.validate_parameters(**params)
-    eb, em = b.engine, m.engine
-    n = b.n_steps
-    return "scenarioCompareOrbit", {
-        "bsm": b.execute,
-        "basilisk_bsm": lambda: basilisk.build_spacecraft(eb.spacecraft, eb.mu, eb.r_CN_N0, eb.v_CN_N0, [0, 0, 0], p["dt"], n,
-                                                          0, translational_only=True).execute(),
-        "mujoco": m.execute,
-        "basilisk_mjscene": lambda: basilisk.build_mjscene_point_mass(p["mass"], p["inertia_diag"], p["mu"], eb.r_CN_N0,
-                                                                      eb.v_CN_N0, p["dt"], n, 0).execute(),
-    }
+def timed_cases(params: dict[str, dict[str, Any]] | None = None) -> list[tuple[str, Any]]:
+    """``[(name, case)]``: every scenario's timed cases, in series order (``params``:
+    scenario name -> parameter overrides). A scenario with one timed case is named by
+    itself, otherwise ``"<scenario> <case label>"``."""
+    params = params or {}
+    out = []
+    for name, info in SCENARIOS.items():
+        module = info.load()
+        cases = module.cases(module.validate_parameters(**params.get(name, {})))
+        for label in module.TIMED:
+            out.append((name if len(module.TIMED) == 1 else f"{name} {label}", cases[label]))
+    return out
 
 
-def _multibody_calls(regime: str, params: dict[str, Any]) -> tuple[str, dict]:
-    with_panels = regime == "extended"
-    b = compare_orbit_multibody.build_bsm(with_panels, record=False, **params)
-    m = compare_orbit_multibody.build_mujoco(with_panels, record=False, **params)
-    e = b.engine
-    args = (e.spacecraft, e.mu, e.r_CN_N0, e.v_CN_N0, e.omega0_BN_B, b.dt, b.n_steps, 0)
-    return f"scenarioCompareOrbitMultibody {regime}", {
-        "bsm": b.execute,
-        "basilisk_bsm": lambda: basilisk.build_spacecraft(*args).execute(),
-        "mujoco": m.execute,
-        "basilisk_mjscene": lambda: basilisk.build_mjscene(*args).execute(),
-    }
-
-
-def run_benchmark(trials: int = 5, results_dir=None, orbit_params: dict | None = None,
-                  multibody_params: dict | None = None) -> dict[str, Any]:
-    """Time every case and write ``basilisk_runtime.csv`` and ``basilisk_runtime.json``.
+def run_benchmark(trials: int = 5, results_dir=None, params: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
+    """Time every case of :func:`timed_cases` and write ``basilisk_runtime.csv`` and
+    ``basilisk_runtime.json``.
 
     Returns the JSON dict (cases with medians and ratios, machine, trials).
     """
-    cases = [_orbit_calls(orbit_params or {})] + [
-        _multibody_calls(r, multibody_params or {}) for r in compare_orbit_multibody.REGIMES
-    ]
     rows = []
     out = {"trials": trials, "machine": machine_description(), "cases": {}}
-    for name, calls in cases:
-        med = time_interleaved(calls, trials)
+    for name, case in timed_cases(params):
+        runs = {e: plan(case, e, record=False) for e in ENGINES}
+        med = time_interleaved({e: r.execute for e, r in runs.items()}, trials)
         ratio_bsm = med["basilisk_bsm"] / med["bsm"]
         ratio_mj = med["basilisk_mjscene"] / med["mujoco"]
         out["cases"][name] = {**{f"{k}_s": v for k, v in med.items()}, "speedup_bsm": ratio_bsm, "speedup_mujoco": ratio_mj}

@@ -1,14 +1,10 @@
 """Validation of our two engines against Basilisk, the reference, case by case.
 
-For a scenario, a regime and parameter overrides, :func:`run_case` builds
-
-* OUR engines through the scenario module (``build_bsm`` / ``build_mujoco`` ->
-  :class:`~dyncompare.engines.PlannedRun`), and
-* Basilisk's engines (:mod:`dyncompare.reference.basilisk`) from the very same
-  ``PlannedRun.engine`` data: the same spacecraft description, ``mu``, initial system-CoM
-  state and hub rate, ``dt``, ``n_steps`` and ``record_every``. The BSM run feeds
-  Basilisk's ``spacecraft.Spacecraft``, the MuJoCo run feeds ``MJScene``;
-
+For a scenario, one of its timed cases and parameter overrides, :func:`run_case` takes
+the scenario's :class:`~dyncompare.case.Case` (``module.cases(params)[label]``) and builds
+all four engines from that one case through the runner (:func:`dyncompare.runner.plan`):
+our BSM and MuJoCo engines, Basilisk's ``spacecraft.Spacecraft`` and ``MJScene``
+(:mod:`dyncompare.reference.basilisk`); it
 propagates all four, evaluates the truth (the analytic Kepler orbit where there is
 gravity, uniform motion of the CoM where there is none) at the sample times and returns a
 :class:`CaseResult` with per-sample differences (:meth:`CaseResult.differences`) and their
@@ -53,8 +49,11 @@ from typing import Any
 import numpy as np
 
 from .. import metrics
+from ..case import Case
 from ..engines import PlannedRun, Trajectory
-from ..scenarios.common import kepler_truth, orbit_elements, orbit_period
+from ..runner import plan
+from ..scenarios.common import kepler_truth, orbit_elements
+from ..scenarios.registry import SCENARIOS
 
 __all__ = [
     "BASILISK_INSTALL_HINT",
@@ -75,7 +74,7 @@ __all__ = [
     "case_label",
     "check_tolerances",
     "cross_engine_rows",
-    "horizon_overrides",
+    "with_horizon",
     "mujoco_attitude_floor",
     "mujoco_com_tolerance",
     "mujoco_roundoff_floor",
@@ -98,29 +97,19 @@ BASILISK_INSTALL_HINT = (
     "This table needs the basilisk extra: `pip install -e .[basilisk]` (PyPI bsk==2.12.1) or `make venv-basilisk`"
 )
 
-SCENARIO_MODULES = {
-    "scenarioCompareOrbit": "dyncompare.scenarios.compare_orbit",
-    "scenarioCompareOrbitMultibody": "dyncompare.scenarios.compare_orbit_multibody",
-    "scenarioCompareTorque": "dyncompare.scenarios.compare_torque",
-    "scenarioCompareRwPanels": "dyncompare.scenarios.compare_rw_panels",
-}
+#: the scenarios validated: every registered one
+SCENARIO_MODULES = {name: info.module for name, info in SCENARIOS.items()}
 
-#: every (scenario, regime) this module validates, in series order
-CASES: tuple[tuple[str, str | None], ...] = (
-    ("scenarioCompareOrbit", None),
-    ("scenarioCompareOrbitMultibody", "compact"),
-    ("scenarioCompareOrbitMultibody", "extended"),
-    ("scenarioCompareTorque", "orbiting"),
-    ("scenarioCompareTorque", "at_rest"),
-    ("scenarioCompareRwPanels", None),
+
+def _timed_labels(scenario: str) -> tuple[str, ...]:
+    return tuple(importlib.import_module(SCENARIO_MODULES[scenario]).TIMED)
+
+
+#: every (scenario, regime) this module validates, in series order: each scenario's timed
+#: cases (regime None for a scenario with one)
+CASES: tuple[tuple[str, str | None], ...] = tuple(
+    (name, None if len(_timed_labels(name)) == 1 else label) for name in SCENARIO_MODULES for label in _timed_labels(name)
 )
-
-_REGIMES = {
-    "scenarioCompareOrbit": (None,),
-    "scenarioCompareOrbitMultibody": ("compact", "extended"),
-    "scenarioCompareTorque": ("orbiting", "at_rest"),
-    "scenarioCompareRwPanels": (None,),
-}
 
 # --------------------------------------------------------------------------------------
 # tolerances, applied sample by sample (check_tolerances)
@@ -235,71 +224,11 @@ def _adapter():
     return importlib.import_module("dyncompare.reference.basilisk")
 
 
-def _fingerprint(obj: Any) -> Any:
-    """A comparable nested tuple of a description (dataclasses, arrays, numbers)."""
-    if dataclasses.is_dataclass(obj):
-        fields = dataclasses.fields(obj)
-        return (type(obj).__name__,) + tuple((f.name, _fingerprint(getattr(obj, f.name))) for f in fields)
-    if isinstance(obj, (tuple, list)):
-        return tuple(_fingerprint(x) for x in obj)
-    if isinstance(obj, np.ndarray):
-        return tuple(np.asarray(obj, float).ravel().tolist()) + (obj.shape,)
-    return obj
-
-
-def _same_grid(a: PlannedRun, b: PlannedRun) -> None:
-    if (a.dt, a.n_steps, a.record_every) != (b.dt, b.n_steps, b.record_every):
-        raise ValueError(
-            f"the BSM and MuJoCo runs have different grids: {(a.dt, a.n_steps, a.record_every)} "
-            f"vs {(b.dt, b.n_steps, b.record_every)}"
-        )
-
-
-def basilisk_runs(bsm: PlannedRun, mujoco: PlannedRun) -> dict[str, Any]:
-    """Basilisk's runs built from OUR planned runs' data, not yet propagated.
-
-    ``"bsm"``: ``spacecraft.Spacecraft`` from ``bsm.engine`` (its spacecraft, ``mu``,
-    ``r_CN_N0``, ``v_CN_N0``, ``omega0_BN_B``; ``pointMassTranslationalOnly`` when our
-    BSM is translation-only). ``"mujoco"``: ``MJScene`` from ``mujoco.engine`` (its
-    spacecraft, ``mu``, CoM state and hub rate; for the slide-joint point mass the mass
-    and inertia of the same hub). Both on the grid ``dt``, ``n_steps``, ``record_every``.
-
-    Raises
-    ------
-    ValueError
-        If the two planned runs do not describe the same spacecraft, initial state and grid.
-    """
-    B = _adapter()
-    _same_grid(bsm, mujoco)
-    grid = (bsm.dt, bsm.n_steps, bsm.record_every)
-    e, m = bsm.engine, mujoco.engine
-    if np.any(e.sigma0_BN != 0):
-        raise ValueError("Basilisk runs start at the identity attitude; sigma0_BN must be 0")
-    if e.translational_only:
-        sc = e.spacecraft
-        mass, inertia = sc.hub.mass, np.diag(sc.hub.inertia_Bc_B)
-        if not (np.array_equal(m.r_N0, e.r_CN_N0) and np.array_equal(m.v_N0, e.v_CN_N0) and m.layout.mu == e.mu):
-            raise ValueError("the point-mass runs start from different states or mu")
-        if float(m.model.body_mass[-1]) != mass:
-            raise ValueError("the point-mass runs have different masses")
-        return {
-            "bsm": B.build_spacecraft(sc, e.mu, e.r_CN_N0, e.v_CN_N0, e.omega0_BN_B, *grid, translational_only=True),
-            "mujoco": B.build_mjscene_point_mass(mass, inertia, m.layout.mu, m.r_N0, m.v_N0, *grid),
-        }
-    if _fingerprint(e.spacecraft) != _fingerprint(m.sc):
-        raise ValueError("the BSM and MuJoCo runs were built from different spacecraft descriptions")
-    same_state = (
-        np.array_equal(m.r_CN_N0, e.r_CN_N0)
-        and np.array_equal(m.v_CN_N0, e.v_CN_N0)
-        and np.array_equal(m.omega0_B, e.omega0_BN_B)
-        and m.layout.mu == e.mu
-    )
-    if not same_state:
-        raise ValueError("the BSM and MuJoCo runs start from different states or mu")
-    return {
-        "bsm": B.build_spacecraft(e.spacecraft, e.mu, e.r_CN_N0, e.v_CN_N0, e.omega0_BN_B, *grid),
-        "mujoco": B.build_mjscene(m.sc, m.layout.mu, m.r_CN_N0, m.v_CN_N0, m.omega0_B, *grid),
-    }
+def basilisk_runs(case: Case) -> dict[str, PlannedRun]:
+    """Basilisk's two engines built from the case, not yet propagated: ``"bsm"``
+    (``spacecraft.Spacecraft``; ``pointMassTranslationalOnly`` for a point mass) and
+    ``"mujoco"`` (``MJScene``; the slide-joint body for a point mass)."""
+    return {"bsm": plan(case, "basilisk_bsm"), "mujoco": plan(case, "basilisk_mjscene")}
 
 
 # --------------------------------------------------------------------------------------
@@ -313,11 +242,13 @@ def _module(scenario: str):
     return importlib.import_module(SCENARIO_MODULES[scenario])
 
 
-def _check_regime(scenario: str, regime: str | None) -> None:
-    _module(scenario)
-    if regime not in _REGIMES[scenario]:
-        choices = ", ".join(repr(r) for r in _REGIMES[scenario])
-        raise ValueError(f"{scenario} has regimes {choices}; got {regime!r}")
+def _label(scenario: str, regime: str | None) -> str:
+    """The case label of ``regime`` (``ValueError`` for one the scenario does not time)."""
+    labels = _timed_labels(_module(scenario).NAME)
+    regimes = (None,) if len(labels) == 1 else labels
+    if regime not in regimes:
+        raise ValueError(f"{scenario} has regimes {', '.join(repr(r) for r in regimes)}; got {regime!r}")
+    return labels[0] if regime is None else regime
 
 
 def case_label(scenario: str, regime: str | None) -> str:
@@ -325,47 +256,29 @@ def case_label(scenario: str, regime: str | None) -> str:
     return scenario if regime is None else f"{scenario} / {regime}"
 
 
-def horizon_overrides(scenario: str, horizon_s: float, **overrides: Any) -> dict[str, Any]:
-    """The scenario parameter that sets a horizon of ``horizon_s`` seconds.
-
-    scenarioCompareOrbitMultibody: ``n_orbits`` such that ``dt * floor(n_orbits * period /
-    dt)`` is ``horizon_s`` rounded to the step; scenarioCompareOrbit: ``n_orbits`` such that
-    the horizon aligned down to ``record_dt`` is ``horizon_s`` rounded to ``record_dt``;
-    scenarioCompareTorque and scenarioCompareRwPanels: ``tf`` (a multiple of ``record_dt``,
-    rounded to it). The orbit of ``overrides`` gives the period.
-    """
-    mod = _module(scenario)
+def with_horizon(case: Case, horizon_s: float) -> Case:
+    """The case on a horizon of ``horizon_s`` seconds: rounded to the sampling grid when the
+    case's own horizon is on it, else to the step."""
     horizon_s = float(horizon_s)
     if not (math.isfinite(horizon_s) and horizon_s > 0):
         raise ValueError(f"horizon_s must be a finite number > 0 [s], got {horizon_s!r}")
-    p = mod.validate_parameters(**overrides)
-    if scenario == "scenarioCompareOrbitMultibody":
-        n = max(1, round(horizon_s / p["dt"]))
-        return {"n_orbits": (n + 0.5) * p["dt"] / orbit_period(p["mu"], orbit_elements(p))}
-    n = max(1, round(horizon_s / p["record_dt"]))
-    if scenario == "scenarioCompareOrbit":
-        return {"n_orbits": (n + 0.5) * p["record_dt"] / orbit_period(p["mu"], orbit_elements(p))}
-    return {"tf": n * p["record_dt"]}
+    g = case.grid
+    unit = g.record_every if g.record_every and g.n_steps % g.record_every == 0 else 1
+    return case.with_grid(n_steps=unit * max(1, round(horizon_s / (unit * g.dt))))
 
 
-def _plan(scenario: str, regime: str | None, params: dict[str, Any]) -> tuple[PlannedRun, PlannedRun]:
-    mod = _module(scenario)
-    if scenario == "scenarioCompareOrbitMultibody":
-        with_panels = regime == "extended"
-        return mod.build_bsm(with_panels, **params), mod.build_mujoco(with_panels, **params)
-    if scenario == "scenarioCompareTorque":
-        return mod.build_bsm(regime, **params), mod.build_mujoco(regime, **params)
-    return mod.build_bsm(**params), mod.build_mujoco(**params)
+def _case(scenario: str, regime: str | None, params: dict[str, Any]) -> Case:
+    return _module(scenario).cases(params)[_label(scenario, regime)]
 
 
-def _truth(scenario: str, params: dict[str, Any], bsm: PlannedRun, t_s: np.ndarray) -> Trajectory:
+def _truth(params: dict[str, Any], case: Case, t_s: np.ndarray) -> Trajectory:
     """Kepler where there is gravity; uniform CoM motion where there is none."""
-    e = bsm.engine
     t = np.asarray(t_s, float)
-    if e.mu > 0:
-        return kepler_truth(e.mu, orbit_elements(params), t)
-    r = e.r_CN_N0[None, :] + t[:, None] * e.v_CN_N0[None, :]
-    return Trajectory("uniform_motion", t, r, np.repeat(e.v_CN_N0[None, :], t.size, axis=0))
+    if case.mu > 0:
+        return kepler_truth(case.mu, orbit_elements(params), t)
+    r0, v0 = case.initial.r_CN_N, case.initial.v_CN_N
+    r = r0[None, :] + t[:, None] * v0[None, :]
+    return Trajectory("uniform_motion", t, r, np.repeat(v0[None, :], t.size, axis=0))
 
 
 def _with_final(tr: Trajectory) -> Trajectory:
@@ -540,42 +453,40 @@ def _head(tr: Trajectory, n: int | None) -> Trajectory:
     )
 
 
-def mujoco_roundoff_floor(mujoco: PlannedRun, reference: Trajectory) -> np.ndarray | None:
+def mujoco_roundoff_floor(case: Case, reference: Trajectory) -> np.ndarray | None:
     """The MuJoCo hub-attitude round-off floor of one case, measured [rad] per sample.
 
-    Our MuJoCo engine is re-run three times with one component of ``omega0`` moved by
-    one ulp (``numpy.nextafter``; 1e-18 rad/s for a zero component); per sample the worst
-    attitude difference to ``reference`` (the unperturbed run, samples + final state), as
-    a running maximum. None for models without attitude (the point mass). Costs three
-    propagations of our MuJoCo engine (milliseconds to a second).
+    Our MuJoCo engine is re-run three times with one component of the initial hub rate
+    moved by one ulp (``numpy.nextafter``; 1e-18 rad/s for a zero component); per sample
+    the worst attitude difference to ``reference`` (the unperturbed run, samples + final
+    state), as a running maximum. None for models without attitude (the point mass).
+    Costs three propagations of our MuJoCo engine (milliseconds to a second).
     """
-    m = mujoco.engine
-    if not hasattr(m, "omega0_B") or reference.sigma_BN is None:
+    if case.translational_only or reference.sigma_BN is None:
         return None
     worst = np.zeros(reference.n_samples)
     for k in range(3):
-        w = np.array(m.omega0_B, float)
+        w = np.array(case.initial.omega_BN_B, float)
         w[k] = np.nextafter(w[k], np.inf) if w[k] != 0 else 1e-18
-        run = PlannedRun(type(m)(m.sc, m.layout.mu, m.r_CN_N0, m.v_CN_N0, w), mujoco.dt, mujoco.n_steps,
-                         mujoco.record_every)
-        perturbed = _with_final(run.execute())
+        moved = case.replace(initial=dataclasses.replace(case.initial, omega_BN_B=w))
+        perturbed = _with_final(plan(moved, "mujoco").execute())
         worst = np.maximum(worst, metrics.attitude_difference(reference.sigma_BN, perturbed.sigma_BN))
     return np.maximum.accumulate(worst)
 
 
 def run_case(scenario: str, regime: str | None = None, *, horizon_s: float | None = None,
              measure_floor: bool = True, **overrides: Any) -> CaseResult:
-    """Build, propagate and compare one case.
+    """Build, propagate and compare one case on our two engines and Basilisk's two.
 
     Parameters
     ----------
     scenario : str
         A key of :data:`SCENARIO_MODULES`.
     regime : str or None
-        ``compact`` / ``extended`` (scenarioCompareOrbitMultibody), ``orbiting`` /
-        ``at_rest`` (scenarioCompareTorque), None otherwise.
+        The case label for a scenario with several timed cases (``compact`` /
+        ``extended``, ``orbiting`` / ``at_rest``), None otherwise.
     horizon_s : float, optional
-        Another horizon than the scenario's [s]; see :func:`horizon_overrides`.
+        Another horizon than the scenario's [s]; see :func:`with_horizon`.
     measure_floor : bool
         In orbit, also measure the MuJoCo round-off floor of the case
         (:func:`mujoco_roundoff_floor`).
@@ -583,18 +494,16 @@ def run_case(scenario: str, regime: str | None = None, *, horizon_s: float | Non
         Scenario parameters (``ValueError`` for unknown names or bad values; use the
         per-scenario dictionaries of :func:`random_parameter_set`).
     """
-    _check_regime(scenario, regime)
-    given = dict(overrides)
+    params = _module(scenario).validate_parameters(**overrides)
+    case = _case(scenario, regime, params)
     if horizon_s is not None:
-        given.update(horizon_overrides(scenario, horizon_s, **overrides))
-    params = _module(scenario).validate_parameters(**given)
-    ours_bsm, ours_mj = _plan(scenario, regime, params)
-    bsk = basilisk_runs(ours_bsm, ours_mj)
+        case = with_horizon(case, horizon_s)
+    runs = {"bsm": plan(case, "bsm"), "mujoco": plan(case, "mujoco"), "basilisk_bsm": plan(case, "basilisk_bsm"),
+            "basilisk_mjscene": plan(case, "basilisk_mjscene")}
     in_process = _adapter().mjscene_in_process()
 
     tr, runtime, n_grid = {}, {}, None
-    for key, run in (("bsm", ours_bsm), ("mujoco", ours_mj), ("basilisk_bsm", bsk["bsm"]),
-                     ("basilisk_mjscene", bsk["mujoco"])):
+    for key, run in runs.items():
         start = time.perf_counter()
         traj = run.execute()
         wall = time.perf_counter() - start
@@ -603,12 +512,13 @@ def run_case(scenario: str, regime: str | None = None, *, horizon_s: float | Non
         if traj.n_samples != n_grid:
             raise RuntimeError(f"{key}: {traj.n_samples} samples, expected {n_grid}")
         tr[key] = _with_final(traj)
-    tr["truth"] = _truth(scenario, params, ours_bsm, tr["bsm"].t_s)
-    orbiting = float(np.linalg.norm(ours_bsm.engine.v_CN_N0)) > _FREE_SPEED_MPS
-    floor = mujoco_roundoff_floor(ours_mj, tr["mujoco"]) if (measure_floor and orbiting) else None
+    tr["truth"] = _truth(params, case, tr["bsm"].t_s)
+    orbiting = float(np.linalg.norm(case.initial.v_CN_N)) > _FREE_SPEED_MPS
+    floor = mujoco_roundoff_floor(case, tr["mujoco"]) if (measure_floor and orbiting) else None
     shown = {**overrides, **({"horizon_s": horizon_s} if horizon_s is not None else {})}
-    return CaseResult(scenario, regime, shown, params, float(ours_bsm.dt), int(ours_bsm.n_steps),
-                      int(ours_bsm.record_every), orbiting, tr, int(n_grid), floor, runtime, in_process)
+    g = case.grid
+    return CaseResult(scenario, regime, shown, params, float(g.dt), int(g.n_steps), int(g.record_every), orbiting, tr,
+                      int(n_grid), floor, runtime, in_process)
 
 
 def run_cases(cases=CASES, *, horizon_s: float | None = None, overrides: dict | None = None,

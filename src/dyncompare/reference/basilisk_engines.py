@@ -1,0 +1,47 @@
+"""Basilisk's two engines as engines of the runner (:mod:`dyncompare.runner`).
+
+``basilisk_bsm`` is Basilisk's C++ ``spacecraft`` (back-substitution), ``basilisk_mjscene``
+its ``MJScene`` (MuJoCo), both on Basilisk's RK4, built from the same
+:class:`~dyncompare.case.Case` as ours by :mod:`dyncompare.reference.basilisk`. Needs the
+basilisk extra (PyPI ``bsk==2.12.1``): importing this module without it raises
+``ImportError``.
+"""
+
+from __future__ import annotations
+
+from ..case import Case, TimeGrid
+from ..engines.base import Trajectory
+from . import basilisk
+
+
+class BasiliskEngine:
+    """One of Basilisk's engines for a case. Each propagation builds and initialises a
+    fresh Basilisk simulation (setup, not timed) and then executes it; the trajectory's
+    ``runtime_s`` is ``ExecuteSimulation`` alone.
+
+    Parameters
+    ----------
+    kind : {"basilisk_bsm", "basilisk_mjscene"}
+    case : Case
+    """
+
+    def __init__(self, kind: str, case: Case):
+        if kind not in ("basilisk_bsm", "basilisk_mjscene"):
+            raise ValueError(f"engine = {kind!r} is invalid: expected 'basilisk_bsm' or 'basilisk_mjscene'")
+        self.name = kind
+        self.case = case
+
+    def build(self, grid: TimeGrid | None = None):
+        """The Basilisk run of the case on ``grid`` (default the case's), initialised, not run."""
+        if self.name == "basilisk_bsm":
+            return basilisk.build_spacecraft(self.case, grid)
+        return basilisk.build_mjscene(self.case, grid)
+
+    def propagate(self, grid: TimeGrid | None = None, compiled: bool | None = None) -> Trajectory:
+        """Build on ``grid`` and execute (``compiled`` is ignored: Basilisk is C++)."""
+        return self.build(grid).execute()
+
+
+def build(kind: str, case: Case) -> BasiliskEngine:
+    """The runner's builder for Basilisk's engines."""
+    return BasiliskEngine(kind, case)
