@@ -126,8 +126,8 @@ class Case:
         if unknown or not self.engines:
             raise ValueError(f"engines = {self.engines!r} is invalid: expected a non-empty subset of {ENGINE_NAMES}")
         object.__setattr__(self, "engines", tuple(self.engines))
-        if self.translational_only and (n_w or n_p or np.any(sc.hub.r_BcB_B)):
-            raise ValueError("translational_only requires a hub without wheels or panels and with r_BcB_B = 0")
+        if self.translational_only and (n_w or n_p or sc.chains or np.any(sc.hub.r_BcB_B)):
+            raise ValueError("translational_only requires a hub without wheels, panels or chains and with r_BcB_B = 0")
         if self.translational_only and not inp.is_constant:
             raise ValueError("translational_only cases take no inputs")
         from .cost import check_budget, check_stability  # noqa: PLC0415  (cost needs the model builders)
@@ -159,7 +159,8 @@ class Case:
         if self.translational_only:
             return {"bsm": 6, "mujoco": 6}
         n_w, n_p = len(sc.wheels), len(sc.panels)
-        return {"bsm": 12 + n_w + 2 * n_p, "mujoco": 7 + 6 + 2 * (n_w + n_p)}
+        n_s = sum(c.n_segments for c in sc.chains)  # chain joints: theta and theta_dot each
+        return {"bsm": 12 + n_w + 2 * n_p + 2 * n_s, "mujoco": 7 + 6 + 2 * (n_w + n_p + n_s)}
 
     def describe(self) -> str:
         """One line: parts, gravity, grid."""

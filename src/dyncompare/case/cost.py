@@ -56,6 +56,7 @@ def estimate(case) -> Cost:
     """:class:`Cost` of ``case`` on ``case.engines`` from the measured per-step costs."""
     sc, g = case.spacecraft, case.grid
     n_w, n_p = len(sc.wheels), len(sc.panels)
+    n_p += sum(c.n_segments for c in sc.chains)  # a chain segment costs about what a panel does
     sizes = case.state_size
     per = {}
     memory = 0
@@ -143,27 +144,33 @@ def modes(case) -> list[Mode]:
     if w > 0 and not case.translational_only:
         out.append(Mode("hub rotation", complex(0.0, w), rk4_step_limit(complex(0.0, w))))
     sc = case.spacecraft
-    if not sc.panels or not any(p.k > 0 or p.c > 0 for p in sc.panels):
+    if not any(p.k > 0 or p.c > 0 for p in sc.panels) and not sc.chains:
         return out
     import mujoco  # noqa: PLC0415
 
+    from ..engines.mujoco.chain_model import chain_joint_name  # noqa: PLC0415
     from ..engines.mujoco.model import multibody_model, panel_joint_name  # noqa: PLC0415
 
     model = multibody_model(sc)
     data = mujoco.MjData(model)
     for p, th in zip(sc.panels, case.initial.hinge_theta):
         data.qpos[model.jnt_qposadr[model.joint(panel_joint_name(p.name)).id]] = th
+    joints = [(panel_joint_name(p.name), p.name) for p in sc.panels]
+    for ch in sc.chains:
+        for i, th in enumerate(ch.theta0):
+            data.qpos[model.jnt_qposadr[model.joint(chain_joint_name(ch.name, i)).id]] = th
+            joints.append((chain_joint_name(ch.name, i), f"{ch.name} joint {i}"))
     mujoco.mj_forward(model, data)
     M = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, data, M)
     K = np.zeros((model.nv, model.nv))
     C = np.diag(model.dof_damping.copy())
     names = [""] * model.nv
-    for p in sc.panels:
-        j = model.joint(panel_joint_name(p.name)).id
+    for joint, label in joints:
+        j = model.joint(joint).id
         dof = model.jnt_dofadr[j]
         K[dof, dof] = model.jnt_stiffness[j]
-        names[dof] = p.name
+        names[dof] = label
     n = model.nv
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])

@@ -1,7 +1,7 @@
 """The hub-centric back-substitution engine (Basilisk ``spacecraft`` formulation).
 
 The hub carries ``r_BN_N``, ``v_BN_N``, the MRP ``sigma_BN`` and ``omega_BN_B``; state
-effectors (reaction wheels, hinged panels) append their coordinates. At every derivative
+effectors (reaction wheels, hinged panels, hinged chains) append their coordinates. At every derivative
 evaluation the coupled equations are reduced to the 6x6 hub system
 
     [A B; C D] [rddot_B; omega_dot] = [v_tr; v_rot]
@@ -25,6 +25,7 @@ from ...orbits.gravity import gravity_field
 from ...spacecraft import Spacecraft
 from ..base import Engine, Trajectory
 from . import kernel
+from .chain import HingedChainEffector
 from .effectors import HingedPanelEffector, ReactionWheelEffector
 
 HUB_STATE_NAMES = [f"{n}[{i}]" for n in ("r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B") for i in range(3)]
@@ -34,7 +35,9 @@ class BsmEngine(Engine):
     """Back-substitution engine of a :class:`~dyncompare.case.Case`.
 
     The hub inertia used is ``spacecraft.bsm_hub_inertia`` (core + locked wheel tensors);
-    wheels are balanced (massless), panels are hinged bodies. A ``translational_only`` case
+    wheels are balanced (massless), panels are hinged bodies, chains are serial hinged
+    segments (:mod:`.chain`; their initial joint states are the description's ``theta0``,
+    ``theta_dot0``). A ``translational_only`` case
     is Basilisk's ``pointMassTranslationalOnly`` hub: state ``r_BN_N, v_BN_N``.
 
     Parameters
@@ -66,6 +69,12 @@ class BsmEngine(Engine):
         for p, th, thd in zip(spacecraft.panels, init.hinge_theta, init.hinge_theta_dot):
             self.effectors.append(HingedPanelEffector(p, offset, th, thd))
             offset += 2
+        #: state index of each chain's theta_0 (theta (N) then theta_dot (N) follow)
+        self.chain_offsets: list[int] = []
+        for ch in spacecraft.chains:
+            self.effectors.append(HingedChainEffector(ch, offset))
+            self.chain_offsets.append(offset)
+            offset += 2 * ch.n_segments
         self.n_state = 6 if self.translational_only else offset
         self.input_times, self.input_values = case.inputs.packed()
         #: inputs held over the current step: wheel torques, hinge torques, force (3), torque (3)
@@ -81,7 +90,7 @@ class BsmEngine(Engine):
         k = max(int(np.searchsorted(self.input_times, t + 0.5e-9, side="right")) - 1, 0)
         self.u_now[:] = self.input_values[k]
         n_w, n_p = self.n_wheels, self.n_panels
-        for e in self.effectors:
+        for e in self.effectors[: n_w + n_p]:  # chains take no inputs
             i = e.offset - 12
             e.u = float(self.u_now[i]) if i < n_w else float(self.u_now[n_w + (i - n_w) // 2])
         self.force_in = self.u_now[n_w + n_p : n_w + n_p + 3]
@@ -242,8 +251,18 @@ class BsmEngine(Engine):
             panel_theta=states[:, theta_i].copy(),
             panel_theta_dot=states[:, theta_i + 1].copy(),
             mrp_switches=switches,
-            extras={"r_BN_N": states[:, 0:3].copy(), "v_BN_N": states[:, 3:6].copy()},
+            extras={"r_BN_N": states[:, 0:3].copy(), "v_BN_N": states[:, 3:6].copy(), **self.chain_outputs(states)},
         )
+
+    def chain_outputs(self, states: np.ndarray) -> dict:
+        """``{"chain_theta": (n, sum N), "chain_theta_dot": (n, sum N)}`` of recorded states:
+        every chain's relative joint angles [rad] and rates [rad/s], chains in order, root
+        first (empty dict without chains)."""
+        if not self.chain_offsets:
+            return {}
+        th = [states[:, o : o + c.n_segments] for o, c in zip(self.chain_offsets, self.spacecraft.chains)]
+        thd = [states[:, o + c.n_segments : o + 2 * c.n_segments] for o, c in zip(self.chain_offsets, self.spacecraft.chains)]
+        return {"chain_theta": np.hstack(th), "chain_theta_dot": np.hstack(thd)}
 
     # ------------------------------------------------------------------ diagnostics
     def momentum_and_energy(self, y: np.ndarray):
@@ -261,6 +280,10 @@ class BsmEngine(Engine):
                 Om = y[e.offset]
                 H = H + e.js * Om * e.g_hat
                 E += 0.5 * e.js * Om**2 + e.js * Om * (e.g_hat @ omega)
+            elif isinstance(e, HingedChainEffector):
+                H_j, E_j = e.momentum_and_energy(y, omega)
+                H = H + H_j
+                E += E_j
             else:
                 theta, theta_dot, SB, s1, s2, s3, r_S = e._frames(y)
                 omega_S = omega + theta_dot * s2

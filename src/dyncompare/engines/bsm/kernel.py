@@ -9,7 +9,10 @@ The model is packed into float64 arrays (:func:`pack`):
   ``a_theta (3), b_theta (3), c_theta``), so an evaluation allocates nothing;
 * ``inp``: the inputs held over the current step ``[wheel torques (n_w), hinge torques
   (n_p), force (3), torque_B (3)]``, latched by :func:`pre_step` from the schedule
-  ``in_t`` (K,), ``in_v`` (K, n_w + n_p + 6); ``flags = [has_force, force_in_N]``.
+  ``in_t`` (K,), ``in_v`` (K, n_w + n_p + 6); ``flags = [has_force, force_in_N]``;
+* ``chains``: one row per hinged chain, :func:`.chain_kernel.pack_chain`'s parameters
+  followed by the state offset of its ``theta_0``; ``chain_work`` (n_chains, N_max,
+  ``WORK_COLS``) its scratch (the O(N) recursion of :mod:`.chain_kernel`).
 
 The arithmetic follows the reference path term by term (same formulas, same explicit
 3x3 inverses); only the summation order inside small products may differ, so the two
@@ -24,6 +27,7 @@ import numpy as np
 
 from ...jit import jit
 from ...orbits.gravity import point_mass_acceleration
+from . import chain_kernel as ck
 
 HUB_SIZE = 17
 WHEEL_SIZE = 5
@@ -56,7 +60,21 @@ def pack(engine) -> tuple:
     pan = np.zeros((max(len(sc.panels), 1), 7))
     inp = engine.input_values[0].copy()
     flags = np.array([float(engine.has_force), float(engine.force_frame_N)])
-    return hub, wheels, panels, mats, vecs, pan, inp, engine.input_times.copy(), engine.input_values.copy(), flags
+    chains, chain_work = pack_chains(sc.chains, engine.chain_offsets)
+    return (hub, wheels, panels, mats, vecs, pan, inp, engine.input_times.copy(), engine.input_values.copy(), flags,
+            chains, chain_work)
+
+
+def pack_chains(chains, offsets) -> tuple[np.ndarray, np.ndarray]:
+    """``(chains, chain_work)``: one row ``[pack_chain params (CHAIN_SIZE), offset]`` per chain
+    and the scratch (n_chains or 1, N_max, WORK_COLS); empty rows when there are none."""
+    rows = np.zeros((len(chains), ck.CHAIN_SIZE + 1))
+    n_max = 1
+    for i, (ch, off) in enumerate(zip(chains, offsets, strict=True)):
+        rows[i, : ck.CHAIN_SIZE] = ck.pack_chain(ch)[0]
+        rows[i, ck.CHAIN_SIZE] = off
+        n_max = max(n_max, ch.n_segments)
+    return rows, np.zeros((max(len(chains), 1), n_max, ck.WORK_COLS))
 
 
 # ---------------------------------------------------------------------- 3-vector helpers
@@ -157,9 +175,9 @@ def _panel_frame(p, theta, SB):
 
 
 @jit(inline="always")
-def mass_properties(y, hub, panels, mats, vecs):
-    """System mass; writes c (vecs[0]), c' (vecs[1]), [I] (mats[0]), [I'] (mats[1])."""
-    n_w_off = y.shape[0] - 12 - 2 * panels.shape[0]
+def mass_properties(y, hub, panels, mats, vecs, n_w_off, chains, chain_work):
+    """System mass; writes c (vecs[0]), c' (vecs[1]), [I] (mats[0]), [I'] (mats[1]); leaves
+    each chain's kinematics in ``chain_work`` for the contributions."""
     c = vecs[0]
     cp = vecs[1]
     inertia = mats[0]
@@ -207,6 +225,13 @@ def mass_properties(y, hub, panels, mats, vecs):
                 valp = k31 * (SB[0, i] * SB[2, j] + SB[2, i] * SB[0, j])
                 valp -= mp * (rp[i] * rs[j] + rs[i] * rp[j] - (2.0 * rpr if i == j else 0.0))
                 inertia_p[i, j] += valp
+    for k in range(chains.shape[0]):
+        p = chains[k]
+        n = int(p[0])
+        o = int(p[ck.CHAIN_SIZE])
+        work = chain_work[k]
+        ck.chain_kinematics(p, y[o : o + n], y[o + n : o + 2 * n], work)
+        m += ck.chain_mass_properties(p, work, c, cp, inertia, inertia_p)
     for i in range(3):
         c[i] = c[i] / m
         cp[i] = cp[i] / m
@@ -216,7 +241,7 @@ def mass_properties(y, hub, panels, mats, vecs):
 @jit
 def rhs(t, y, args, ydot):
     """BSM derivative evaluation (physics.md 2.5), compiled."""
-    hub, wheels, panels, mats, vecs, pan, inp, _, _, flags = args
+    hub, wheels, panels, mats, vecs, pan, inp, _, _, flags, chains, chain_work = args
     n_w = wheels.shape[0]
     n_p = panels.shape[0]
     sigma = y[6:9]
@@ -240,7 +265,7 @@ def rhs(t, y, args, ydot):
     rddot = vecs[9]
     wdot = vecs[10]
     _mrp_to_dcm(sigma, BN)
-    m = mass_properties(y, hub, panels, mats, vecs)
+    m = mass_properties(y, hub, panels, mats, vecs, n_w, chains, chain_work)
     c = vecs[0]
     cp = vecs[1]
     inertia = mats[0]
@@ -342,6 +367,12 @@ def rhs(t, y, args, ydot):
         _cross(omega, f, tmp)
         for i in range(3):
             v_rot[i] -= c_th * f[i] + theta_dot * tmp[i] + md * td2 * tmp2[i]
+    # hinged chains (kinematics left in chain_work by mass_properties)
+    for k in range(chains.shape[0]):
+        p = chains[k]
+        n = int(p[0])
+        o = int(p[ck.CHAIN_SIZE])
+        ck.chain_contributions(p, y[o : o + n], y[o + n : o + 2 * n], omega, g_B, chain_work[k], A, Bm, Cm, D, v_tr, v_rot)
     # hub terms
     ct0, ct1, ct2 = c[0], c[1], c[2]
     for i in range(3):
@@ -427,6 +458,11 @@ def rhs(t, y, args, ydot):
         i_th = 12 + n_w + 2 * k
         ydot[i_th] = y[i_th + 1]
         ydot[i_th + 1] = _dot(pan[k, 0:3], rddot) + _dot(pan[k, 3:6], wdot) + pan[k, 6]
+    for k in range(chains.shape[0]):
+        p = chains[k]
+        n = int(p[0])
+        o = int(p[ck.CHAIN_SIZE])
+        ck.chain_derivatives(p, y[o + n : o + 2 * n], chain_work[k], rddot, wdot, ydot[o : o + n], ydot[o + n : o + 2 * n])
 
 
 @jit

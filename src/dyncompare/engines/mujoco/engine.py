@@ -17,6 +17,7 @@ from ...case import Case, hub_origin_state
 from ...jit import JIT_ENABLED
 from ..base import Engine, Trajectory
 from . import kernels as _k
+from .chain_model import chain_joint_name
 from .model import (
     HUB_BODY,
     HUB_JOINT,
@@ -224,6 +225,11 @@ class MujocoMultibodyEngine(_MujocoEngine):
         self._hub_v = int(model.jnt_dofadr[free])
         self._wheel_q, self._wheel_v = self._joint_addresses([wheel_joint_name(w.name) for w in sc.wheels])
         self._panel_q, self._panel_v = self._joint_addresses([panel_joint_name(p.name) for p in sc.panels])
+        chain_joints = [chain_joint_name(c.name, i) for c in sc.chains for i in range(c.n_segments)]
+        self._chain_q, self._chain_v = self._joint_addresses(chain_joints)
+        #: initial chain joint angles [rad] and rates [rad/s] (the descriptions' theta0, theta_dot0)
+        self._chain_theta0 = np.concatenate([c.theta0 for c in sc.chains]) if sc.chains else np.zeros(0)
+        self._chain_theta_dot0 = np.concatenate([c.theta_dot0 for c in sc.chains]) if sc.chains else np.zeros(0)
         self._out_data = mujoco.MjData(model)
 
     def _joint_addresses(self, names: list[str]) -> tuple[np.ndarray, np.ndarray]:
@@ -241,6 +247,8 @@ class MujocoMultibodyEngine(_MujocoEngine):
         d.qvel[:] = 0.0
         d.qpos[self._panel_q] = init.hinge_theta
         d.qvel[self._panel_v] = init.hinge_theta_dot
+        d.qpos[self._chain_q] = self._chain_theta0
+        d.qvel[self._chain_v] = self._chain_theta_dot0
         mujoco.mj_fwdPosition(self.model, d)
         return system_com(self.model, d)  # hub at the origin, identity attitude: B = N
 
@@ -257,6 +265,8 @@ class MujocoMultibodyEngine(_MujocoEngine):
         qvel[self._hub_v + 3 : self._hub_v + 6] = init.omega_BN_B
         qpos[self._panel_q] = init.hinge_theta
         qvel[self._panel_v] = init.hinge_theta_dot
+        qpos[self._chain_q] = self._chain_theta0
+        qvel[self._chain_v] = self._chain_theta_dot0
         qvel[self._wheel_v] = init.wheel_speeds
         return np.concatenate([qpos, qvel])
 
@@ -292,7 +302,8 @@ class MujocoMultibodyEngine(_MujocoEngine):
     def outputs(self, t_s: np.ndarray, states: np.ndarray, switches: int = 0) -> Trajectory:
         """System CoM (all massive bodies, wheels included), hub attitude and joint states.
 
-        ``extras`` holds ``r_BN_N`` [m] and ``v_BN_N`` [m/s] of the hub origin.
+        ``extras`` holds ``r_BN_N`` [m] and ``v_BN_N`` [m/s] of the hub origin and, with
+        chains, ``chain_theta`` / ``chain_theta_dot`` (every chain joint, chains in order).
         """
         qpos, qvel = self._split(states)
         n = qpos.shape[0]
@@ -315,5 +326,7 @@ class MujocoMultibodyEngine(_MujocoEngine):
             panel_theta=qpos[:, self._panel_q].copy(),
             panel_theta_dot=qvel[:, self._panel_v].copy(),
             mrp_switches=int(switches),
-            extras={"r_BN_N": qpos[:, h_q : h_q + 3].copy(), "v_BN_N": qvel[:, h_v : h_v + 3].copy()},
+            extras={"r_BN_N": qpos[:, h_q : h_q + 3].copy(), "v_BN_N": qvel[:, h_v : h_v + 3].copy(),
+                    **({"chain_theta": qpos[:, self._chain_q].copy(), "chain_theta_dot": qvel[:, self._chain_v].copy()}
+                       if self.sc.chains else {})},
         )

@@ -9,7 +9,8 @@ Names (kept predictable for the engine and the tests):
 * point mass: body ``"body"``, slide joints ``"x"``, ``"y"``, ``"z"``;
 * multibody: body ``"hub"`` with free joint ``"hub_free"``; one body per wheel named after
   the wheel, hinge joint ``"<wheel>_spin"``, motor actuator ``"<wheel>_motor"``; one body
-  per panel named after the panel, hinge joint ``"<panel>_hinge"``.
+  per panel named after the panel, hinge joint ``"<panel>_hinge"``; per hinged chain the
+  nested bodies ``"<chain>_seg<i>"`` with joints ``"<chain>_hinge<i>"`` (:mod:`.chain_model`).
 """
 
 from __future__ import annotations
@@ -185,6 +186,12 @@ def multibody_spec(sc: Spacecraft) -> mujoco.MjSpec:
             damping=[p.c, 0.0, 0.0],
             springref=0.0,
         )
+
+    if sc.chains:
+        from .chain_model import add_chain  # noqa: PLC0415  (chain_model builds on this module)
+
+        for chain in sc.chains:
+            add_chain(hub, chain)
     return spec
 
 

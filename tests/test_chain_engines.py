@@ -1,0 +1,100 @@
+"""Hinged chains inside both engines, built from a Case: a free-floating hub with the two
+FlexPanels arrays (series.md) runs on the BSM engine (reference and compiled paths) and on
+the MuJoCo engine, and they agree."""
+
+import math
+
+import numpy as np
+import pytest
+
+from dyncompare.attitude import mrp_to_dcm, principal_angle_between
+from dyncompare.case import Case, InitialState, TimeGrid
+from dyncompare.engines.bsm.engine import BsmEngine
+from dyncompare.engines.mujoco.engine import MujocoMultibodyEngine
+from dyncompare.runner import run_case
+from dyncompare.spacecraft import Hub, Spacecraft
+from dyncompare.spacecraft.chain import HingedChain
+
+OMEGA0 = np.array([0.010, -0.020, 0.015])
+
+
+def flex_case(n, tf=1.0, dt=1e-3, c=5.0, record_dt=0.1, theta_dot0=None) -> Case:
+    """Hub 600 kg diag(400, 380, 360) with two 60 kg, 3 m arrays of ``n`` segments on root
+    hinges at (+-0.8, 0, 0), dcm_HB = I (both toward -x), k = 600, root angle 8 deg."""
+    theta0 = np.zeros(n)
+    theta0[0] = math.radians(8.0)
+    chains = tuple(
+        HingedChain.from_array(name, n, 60.0, 3.0, 600.0, c, (x, 0.0, 0.0), np.eye(3), theta0=theta0,
+                               theta_dot0=None if theta_dot0 is None else theta_dot0[i])
+        for i, (name, x) in enumerate((("plus", 0.8), ("minus", -0.8)))
+    )
+    sc = Spacecraft(Hub(600.0, np.diag([400.0, 380.0, 360.0])), chains=chains)
+    grid = TimeGrid.from_horizon(dt, tf, record_dt)
+    return Case(sc, InitialState(np.zeros(3), np.zeros(3), omega_BN_B=OMEGA0), grid, name=f"flex{n}")
+
+
+def max_attitude_difference(a, b) -> float:
+    return max(principal_angle_between(mrp_to_dcm(s1), mrp_to_dcm(s2)) for s1, s2 in zip(a.sigma_BN, b.sigma_BN))
+
+
+@pytest.mark.parametrize("n", [1, 4])
+def test_hub_with_two_chains_agrees_across_engines(n):
+    """1 s at dt = 1e-3, free floating, damped: the hub attitudes of BSM (compiled O(N)
+    chain kernel) and MuJoCo (nested hinge bodies) differ by < 1e-12 rad at every sample,
+    the joint angles by < 1e-11 rad, and the system CoM (both start it at rest at the
+    origin) stays there in both to 1e-10 m."""
+    traj = run_case(flex_case(n), ("bsm", "mujoco"), compiled=True)
+    b, m = traj["bsm"], traj["mujoco"]
+    assert b.n_samples == m.n_samples == 11
+    assert max_attitude_difference(b, m) < 1e-12
+    np.testing.assert_allclose(b.extras["chain_theta"], m.extras["chain_theta"], rtol=0, atol=1e-11)
+    np.testing.assert_allclose(b.extras["chain_theta_dot"], m.extras["chain_theta_dot"], rtol=0, atol=1e-10)
+    assert b.extras["chain_theta"].shape == (11, 2 * n)
+    # the chains do move (a test that cannot fail is a defect): 8 deg initial root angle
+    assert np.ptp(b.extras["chain_theta"][:, 0]) > 1e-2
+    for t in (b, m):
+        np.testing.assert_allclose(t.r_CN_N, 0.0, rtol=0, atol=1e-10)
+
+
+def test_bsm_reference_and_compiled_paths_agree_with_chains():
+    """The engine's dense reference effectors and the compiled kernel: same trajectory to
+    round-off (0.2 s, N = 8 per chain, all joints excited)."""
+    rng = np.random.default_rng(3)
+    case = flex_case(8, tf=0.2, record_dt=0.05, theta_dot0=0.3 * rng.normal(size=(2, 8)))
+    engine = BsmEngine(case)
+    fast = engine.propagate(compiled=True)
+    ref = engine.propagate(compiled=False)
+    assert max_attitude_difference(fast, ref) < 1e-14
+    np.testing.assert_allclose(fast.extras["chain_theta"], ref.extras["chain_theta"], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(fast.r_CN_N, ref.r_CN_N, rtol=0, atol=1e-13)
+
+
+def test_engines_conserve_momentum_with_undamped_chains():
+    """c = 0: the BSM engine's own diagnostics (momentum_and_energy, chain branch) and the
+    MuJoCo engine's invariants both hold H about the CoM to 1e-9 relative and agree on H."""
+    rng = np.random.default_rng(4)
+    case = flex_case(4, tf=0.5, c=0.0, record_dt=0.1, theta_dot0=0.3 * rng.normal(size=(2, 4)))
+    bsm, mj = BsmEngine(case), MujocoMultibodyEngine(case)
+    y0 = bsm.initial_state()
+    H0, E0 = bsm.momentum_and_energy(y0)
+    H_mj, E_mj, _ = mj.invariants(mj.initial_state())
+    np.testing.assert_allclose(H_mj[0], H0, rtol=1e-12)
+    assert E_mj[0] == pytest.approx(E0, rel=1e-12)
+    rhs, post, args = bsm.kernels(True)
+    from dyncompare.integrator import propagate_fixed_step
+
+    _, states, _, _ = propagate_fixed_step(rhs, post, y0.copy(), case.grid.h, case.grid.n_steps, 100, args, compiled=True)
+    for y in states:
+        H, E = bsm.momentum_and_energy(y)
+        assert np.linalg.norm(H - H0) / np.linalg.norm(H0) < 1e-9
+        assert abs(E - E0) / E0 < 1e-7
+
+
+def test_case_counts_chain_states_and_checks_their_stability():
+    """State sizes include 2 N per chain; a step beyond RK4's limit for the stiffest chain
+    mode is refused when the case is built."""
+    case = flex_case(4, tf=0.01)
+    assert case.state_size == {"bsm": 12 + 16, "mujoco": 13 + 16}
+    assert BsmEngine(case).n_state == 28
+    with pytest.raises(ValueError, match="dt"):
+        flex_case(32, tf=0.1, dt=0.01, record_dt=None)
