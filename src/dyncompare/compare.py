@@ -73,6 +73,15 @@ def _diagnostics_block(case: Case, traj: Trajectory) -> dict[str, float]:
             "angular_momentum_about_N_drift": d.drift("H_N"), "initial_total_energy_J": float(d.total_energy_J[0])}
 
 
+def _conserved(case: Case) -> dict[str, bool]:
+    """Which diagnostics the physics conserves for this case (the drifts are meaningful
+    as errors only where it does)."""
+    no_inputs = all(s.is_zero for s in case.inputs.schedules)
+    undamped = all(p.c == 0.0 for p in case.spacecraft.panels)
+    return {"energy": no_inputs and undamped, "angular_momentum_about_com": no_inputs and case.mu == 0.0,
+            "angular_momentum_about_N": no_inputs}
+
+
 @project_style()
 def figures(name: str, trajectories: dict[str, Trajectory]) -> dict[str, Any]:
     """``attitude`` and ``com`` (each engine against the first), ``rate`` (every engine)."""
@@ -118,6 +127,7 @@ def summary(case: Case, trajectories: dict[str, Trajectory], source: str) -> dic
         "dt_s": case.grid.dt, "n_steps": case.grid.n_steps,
         "comparisons": comparisons(trajectories),
         "diagnostics": {e: _diagnostics_block(case, t) for e, t in trajectories.items()},
+        "conserved": _conserved(case),
         "runtime_s": {e: t.runtime_s for e, t in trajectories.items()},
     }
 
