@@ -22,6 +22,12 @@ NAMED_CHANGES = {
     ("scenarioCompareRwPanels", "/panel_theta_amplitude_rad"): (
         "new key: the hinge amplitude the physics check needs (check takes the summary, not the trajectories)"
     ),
+    ("scenarioCompareRwPanels", "/panel_angle_error_max_rad"): (
+        "new key: Basilisk's panelAngleErrorMax (norm over both panels), the metric its documentation quotes"
+    ),
+    ("scenarioCompareRwPanels", "/near_massless_wheels/panel_angle_error_max_rad"): (
+        "new key: the same for the near-massless-wheel diagnostic"
+    ),
 }
 IGNORED = {"provenance", "results_dir"}  # the run's environment and output folder
 

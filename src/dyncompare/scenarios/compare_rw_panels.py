@@ -72,12 +72,19 @@ def wheel_mass_fraction(sc) -> float:
 
 
 def cross_engine_metrics(bsm, mj) -> dict[str, float]:
-    """Maximum BSM-vs-MuJoCo differences of hub attitude, hub rate, wheel speeds, hinge angles."""
+    """Maximum BSM-vs-MuJoCo differences of hub attitude, hub rate, wheel speeds, hinge angles.
+
+    ``cross_engine_panel_theta_max_rad`` is the larger difference of either panel;
+    ``panel_angle_error_max_rad`` is Basilisk's ``panelAngleErrorMax``, the norm over both
+    panels per sample (up to sqrt(2) larger): only the latter is comparable with
+    Basilisk's figure.
+    """
     return {
         "cross_engine_attitude_max_rad": float(metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN).max()),
         "cross_engine_rate_max_radps": float(metrics.vector_difference(bsm.omega_BN_B, mj.omega_BN_B).max()),
         "cross_engine_wheel_speed_max_radps": float(metrics.vector_difference(bsm.wheel_speeds, mj.wheel_speeds).max()),
         "cross_engine_panel_theta_max_rad": float(np.abs(bsm.panel_theta - mj.panel_theta).max()),
+        "panel_angle_error_max_rad": float(metrics.vector_difference(bsm.panel_theta, mj.panel_theta).max()),
     }
 
 

@@ -2,7 +2,8 @@
 
 A ring of ``n`` identical spring-damper panels around the hub (free floating, the hub
 and wheels of the multibody scenarios) is propagated by both engines; the median cost per
-step under the runtime protocol is fitted by ``cost = a n^p`` on the larger counts.
+step under the runtime protocol is fitted by ``cost = a + b n`` (a fixed cost per step and
+a cost per panel), least squares over every count.
 """
 
 from __future__ import annotations
@@ -99,13 +100,16 @@ def measure(p: dict[str, Any]) -> list[dict[str, Any]]:
     return rows
 
 
-def fit_exponent(n: np.ndarray, cost: np.ndarray, n_min: int = 4) -> tuple[float, float]:
-    """Least-squares ``log cost = log a + p log n`` over ``n >= n_min``; returns ``(p, a)``."""
+def fit_affine(n, cost) -> dict[str, float]:
+    """Least-squares ``cost = a + b n`` over every point: ``{"fixed_s": a, "per_panel_s": b,
+    "r2": coefficient of determination}`` (costs per step [s])."""
     n = np.asarray(n, float)
     cost = np.asarray(cost, float)
-    sel = n >= n_min if np.count_nonzero(n >= n_min) >= 2 else np.ones_like(n, bool)
-    slope, intercept = np.polyfit(np.log(n[sel]), np.log(cost[sel]), 1)
-    return float(slope), float(math.exp(intercept))
+    b, a = np.polyfit(n, cost, 1)
+    resid = cost - (a + b * n)
+    total = float(np.sum((cost - cost.mean()) ** 2))
+    r2 = 1.0 - float(np.sum(resid**2)) / total if total > 0 else 1.0
+    return {"fixed_s": float(a), "per_panel_s": float(b), "r2": r2}
 
 
 ENGINE_LABELS = {"bsm": "BSM (ours)", "mujoco": "MuJoCo (ours)", "basilisk_bsm": "Basilisk spacecraft",
@@ -116,16 +120,22 @@ ENGINE_COLORS = {"bsm": PALETTE["bsm"], "mujoco": PALETTE["mujoco"], "basilisk_b
 
 @project_style()
 def plot_scaling(n: np.ndarray, rows: list[dict], engines: list[str], fits: dict):
-    """Log-log cost per step against the number of panels, one curve per engine."""
+    """Cost per step against the number of panels, one curve per engine with its affine fit (dotted)."""
     fig, ax = new_figure()
     for e in engines:
         cost = np.array([r[f"{e}_s_per_step"] for r in rows]) * 1e6
         style = "o-" if not e.startswith("basilisk") else "s--"
-        ax.loglog(n, cost, style, color=ENGINE_COLORS[e], label=f"{ENGINE_LABELS[e]} (slope {fits[e][0]:.2f})")
+        f = fits[e]
+        ax.plot(n, cost, style, color=ENGINE_COLORS[e],
+                label=f"{ENGINE_LABELS[e]}: {f['fixed_s'] * 1e6:.3g} us + {f['per_panel_s'] * 1e6:.3g} us/panel")
+        grid = np.linspace(0.0, float(n.max()), 50)
+        ax.plot(grid, (f["fixed_s"] + f["per_panel_s"] * grid) * 1e6, ":", color=ENGINE_COLORS[e], lw=0.8)
     ax.set_xlabel("number of hinged panels")
     ax.set_ylabel("cost per RK4 step [us]")
     ax.set_title("Cost per step against the number of panels (free floating)")
-    ax.legend()
+    ax.set_xlim(0.0, None)
+    ax.set_ylim(0.0, None)
+    ax.legend(loc="upper left", fontsize=8)
     return fig
 
 
@@ -137,7 +147,7 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
     rows = measure(p)
     engines = [k[: -len("_s_per_step")] for k in rows[0] if k.endswith("_s_per_step")]
     n = np.array([r["n_panels"] for r in rows])
-    fits = {e: fit_exponent(n, [r[f"{e}_s_per_step"] for r in rows]) for e in engines}
+    fits = {e: fit_affine(n, [r[f"{e}_s_per_step"] for r in rows]) for e in engines}
     fig = plot_scaling(n, rows, engines, fits)
     header = ["Panels"] + [f"{ENGINE_LABELS[e]} [us/step]" for e in engines]
     lines = [",".join(header)] + [
@@ -147,7 +157,7 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
     summary = summary_header(NAME, p)
     summary["machine"] = machine_description()
     summary["rows"] = rows
-    summary["fitted_exponent"] = {e: fits[e][0] for e in engines}
+    summary["fit_affine"] = fits
     result = ScenarioResult(p, {}, summary, {"runtime": fig}, csv_text)
     if save_json:
         from ..io import ResultSet
