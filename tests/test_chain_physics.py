@@ -2,9 +2,9 @@
 conservation with c = 0, and agreement with MuJoCo's nested-hinge model (mass matrix and
 accelerations).
 
-The BSM hub system is assembled here from the chain effectors alone (the engine's
-integration comes with the Case refactor): free floating, no gravity, no external torque,
-hub CoM at B.
+The BSM hub system is assembled here from the chain effectors alone, independently of
+the engine (tests/test_chain_engines.py runs the engines): free floating, no gravity, no
+external torque, hub CoM at B.
 """
 
 import math
