@@ -188,7 +188,9 @@ def _case_grid(case: Case, grid: TimeGrid | None) -> _Grid:
 
 def _constant_inputs(case: Case, engine: str, hinge_torque: bool = True) -> np.ndarray:
     """The case's inputs as one row (wheel torques, hinge torques, force, torque_B);
-    ``ValueError`` for what this adapter cannot give Basilisk."""
+    ``ValueError`` for what this adapter cannot give Basilisk (also: hinged chains)."""
+    if case.spacecraft.chains:
+        raise ValueError(f"{engine}: hinged chains are not wired into the Basilisk adapter yet")
     inputs = case.inputs
     if not inputs.is_constant:
         raise ValueError(f"{engine}: the Basilisk adapter takes constant inputs only (the case has a schedule)")
