@@ -260,7 +260,8 @@ def _random_spacecraft(n):
     out = []
     for _ in range(n):
         ps = V.random_parameter_set(rng)["scenarioCompareOrbitMultibody"]
-        out.append(compare_orbit_multibody.build_mujoco(True, **ps).engine.sc)
+        p = compare_orbit_multibody.validate_parameters(**ps)
+        out.append(compare_orbit_multibody.cases(p)["extended"].spacecraft)
     return out
 
 

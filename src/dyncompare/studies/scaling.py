@@ -2,7 +2,8 @@
 
 A ring of ``n`` identical spring-damper panels around the hub (free floating, the hub
 and wheels of the multibody scenarios) is propagated by both engines; the median cost per
-step under the runtime protocol is fitted by ``cost = a n^p`` on the larger counts.
+step under the runtime protocol is fitted by ``cost = a + b n`` (a fixed cost per step and
+a cost per panel), least squares over every count.
 """
 
 from __future__ import annotations
@@ -12,15 +13,14 @@ from typing import Any
 
 import numpy as np
 
-from ..engines import PlannedRun
-from ..engines.bsm.engine import BsmEngine
-from ..engines.mujoco.engine import MujocoMultibodyEngine
+from ..case import Case, TimeGrid
 from ..plotting import PALETTE, new_figure, project_style
 from ..scenarios.common import ScenarioResult, summary_header
 from ..scenarios.parameters import Param, validate
+from ..runner import plan
+from ..scenarios.compare_rw_panels import validate_parameters as validate_free_flyer
+from ..scenarios.spacecraft_models import build_spacecraft, initial_state, inputs
 from ..spacecraft import HingedPanel, Spacecraft
-from ..scenarios.compare_orbit_multibody import validate_parameters as validate_multibody
-from ..scenarios.spacecraft_models import build_spacecraft
 from ..timing import machine_description, time_interleaved
 
 NAME = "benchmarkScaling"
@@ -56,57 +56,60 @@ def ring_dcm_HB(phi: float) -> np.ndarray:
 def ring_spacecraft(n_panels: int) -> Spacecraft:
     """Hub + wheels of the multibody scenarios (default parameters) with ``n_panels``
     of its panels equally spaced in azimuth."""
-    p = validate_multibody()
+    p = validate_free_flyer()
     base = build_spacecraft(p, False)
-    theta0 = math.radians(p["panel_theta0_deg"])
     panels = []
     for k in range(n_panels):
         phi = 2.0 * math.pi * k / n_panels
         r_H = p["panel_hinge_x"] * np.array([math.cos(phi), math.sin(phi), 0.0])
         panels.append(HingedPanel(f"panel_{k}", p["panel_mass"], p["panel_inertia"], p["panel_d"], p["panel_k"],
-                                  p["panel_c"], r_H, ring_dcm_HB(phi), theta0, 0.0))
+                                  p["panel_c"], r_H, ring_dcm_HB(phi)))
     return Spacecraft(base.hub, base.wheels, panels)
 
 
+def ring_case(n_panels: int, p: dict[str, Any]) -> Case:
+    """The ring spacecraft free floating (the free flyer's initial state and wheel torques),
+    ``n_steps`` steps of ``dt``, recorders off."""
+    q = validate_free_flyer()
+    sc = ring_spacecraft(n_panels)
+    return Case(sc, initial_state(q, sc, np.zeros(3), np.zeros(3)), TimeGrid(p["dt"], p["n_steps"], 0), None,
+                inputs(q, sc), name=f"ring of {n_panels} panels")
+
+
+def _basilisk_installed() -> bool:
+    try:
+        from ..reference import basilisk  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 def measure(p: dict[str, Any]) -> list[dict[str, Any]]:
-    """Median cost per step [s] of each engine for every panel count."""
+    """Median cost per step [s] of each engine for every panel count (setup not timed; each
+    Basilisk call builds and initialises a fresh run, whose propagation alone is timed)."""
     rows = []
-    zero = np.zeros(3)
-    omega0 = validate_multibody()["omega0_B"]
+    engines = ["bsm", "mujoco"]
+    if p["include_basilisk"] and _basilisk_installed():
+        engines += ["basilisk_bsm", "basilisk_mjscene"]
     for n in p["panel_counts"]:
-        sc = ring_spacecraft(n)
-        runs = {
-            "bsm": PlannedRun(BsmEngine(sc, 0.0, zero, zero, omega0_BN_B=omega0), p["dt"], p["n_steps"], 0),
-            "mujoco": PlannedRun(MujocoMultibodyEngine(sc, 0.0, zero, zero, omega0), p["dt"], p["n_steps"], 0),
-        }
-        calls = {k: r.execute for k, r in runs.items()}
-        if p["include_basilisk"]:
-            calls.update(_basilisk_calls(sc, omega0, p))
+        case = ring_case(n, p)
+        calls = {e: (plan(case, e, record=False).execute if not e.startswith("basilisk")
+                     else (lambda e=e: plan(case, e, record=False).execute().runtime_s)) for e in engines}
         med = time_interleaved(calls, p["timing_trials"])
         rows.append({"n_panels": n, **{f"{k}_s_per_step": v / p["n_steps"] for k, v in med.items()}})
     return rows
 
 
-def _basilisk_calls(sc: Spacecraft, omega0, p: dict[str, Any]) -> dict:
-    try:
-        from ..reference import basilisk
-    except ImportError:
-        return {}
-    zero = np.zeros(3)
-    # built once (setup not timed); each call propagates a fresh initialised run
-    return {
-        "basilisk_bsm": lambda: basilisk.run_spacecraft(sc, 0.0, zero, zero, omega0, p["dt"], p["n_steps"], 0).runtime_s,
-        "basilisk_mjscene": lambda: basilisk.run_mjscene(sc, 0.0, zero, zero, omega0, p["dt"], p["n_steps"], 0).runtime_s,
-    }
-
-
-def fit_exponent(n: np.ndarray, cost: np.ndarray, n_min: int = 4) -> tuple[float, float]:
-    """Least-squares ``log cost = log a + p log n`` over ``n >= n_min``; returns ``(p, a)``."""
+def fit_affine(n, cost) -> dict[str, float]:
+    """Least-squares ``cost = a + b n`` over every point: ``{"fixed_s": a, "per_panel_s": b,
+    "r2": coefficient of determination}`` (costs per step [s])."""
     n = np.asarray(n, float)
     cost = np.asarray(cost, float)
-    sel = n >= n_min if np.count_nonzero(n >= n_min) >= 2 else np.ones_like(n, bool)
-    slope, intercept = np.polyfit(np.log(n[sel]), np.log(cost[sel]), 1)
-    return float(slope), float(math.exp(intercept))
+    b, a = np.polyfit(n, cost, 1)
+    resid = cost - (a + b * n)
+    total = float(np.sum((cost - cost.mean()) ** 2))
+    r2 = 1.0 - float(np.sum(resid**2)) / total if total > 0 else 1.0
+    return {"fixed_s": float(a), "per_panel_s": float(b), "r2": r2}
 
 
 ENGINE_LABELS = {"bsm": "BSM (ours)", "mujoco": "MuJoCo (ours)", "basilisk_bsm": "Basilisk spacecraft",
@@ -117,16 +120,22 @@ ENGINE_COLORS = {"bsm": PALETTE["bsm"], "mujoco": PALETTE["mujoco"], "basilisk_b
 
 @project_style()
 def plot_scaling(n: np.ndarray, rows: list[dict], engines: list[str], fits: dict):
-    """Log-log cost per step against the number of panels, one curve per engine."""
+    """Cost per step against the number of panels, one curve per engine with its affine fit (dotted)."""
     fig, ax = new_figure()
     for e in engines:
         cost = np.array([r[f"{e}_s_per_step"] for r in rows]) * 1e6
         style = "o-" if not e.startswith("basilisk") else "s--"
-        ax.loglog(n, cost, style, color=ENGINE_COLORS[e], label=f"{ENGINE_LABELS[e]} (slope {fits[e][0]:.2f})")
+        f = fits[e]
+        ax.plot(n, cost, style, color=ENGINE_COLORS[e],
+                label=f"{ENGINE_LABELS[e]}: {f['fixed_s'] * 1e6:.3g} us + {f['per_panel_s'] * 1e6:.3g} us/panel")
+        grid = np.linspace(0.0, float(n.max()), 50)
+        ax.plot(grid, (f["fixed_s"] + f["per_panel_s"] * grid) * 1e6, ":", color=ENGINE_COLORS[e], lw=0.8)
     ax.set_xlabel("number of hinged panels")
     ax.set_ylabel("cost per RK4 step [us]")
     ax.set_title("Cost per step against the number of panels (free floating)")
-    ax.legend()
+    ax.set_xlim(0.0, None)
+    ax.set_ylim(0.0, None)
+    ax.legend(loc="upper left", fontsize=8)
     return fig
 
 
@@ -138,7 +147,7 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
     rows = measure(p)
     engines = [k[: -len("_s_per_step")] for k in rows[0] if k.endswith("_s_per_step")]
     n = np.array([r["n_panels"] for r in rows])
-    fits = {e: fit_exponent(n, [r[f"{e}_s_per_step"] for r in rows]) for e in engines}
+    fits = {e: fit_affine(n, [r[f"{e}_s_per_step"] for r in rows]) for e in engines}
     fig = plot_scaling(n, rows, engines, fits)
     header = ["Panels"] + [f"{ENGINE_LABELS[e]} [us/step]" for e in engines]
     lines = [",".join(header)] + [
@@ -148,7 +157,7 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
     summary = summary_header(NAME, p)
     summary["machine"] = machine_description()
     summary["rows"] = rows
-    summary["fitted_exponent"] = {e: fits[e][0] for e in engines}
+    summary["fit_affine"] = fits
     result = ScenarioResult(p, {}, summary, {"runtime": fig}, csv_text)
     if save_json:
         from ..io import ResultSet
