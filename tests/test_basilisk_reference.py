@@ -17,6 +17,7 @@ import pytest
 pytest.importorskip("Basilisk", reason="Basilisk reference tests need bsk==2.12.1: pip install -e .[basilisk]")
 
 from dyncompare.attitude import relative_principal_angle  # noqa: E402
+from dyncompare.case import Case, InitialState, Inputs, TimeGrid, as_gravity  # noqa: E402
 from dyncompare.engines.mujoco.model import (  # noqa: E402
     model_differences,
     multibody_model,
@@ -25,22 +26,69 @@ from dyncompare.engines.mujoco.model import (  # noqa: E402
     point_mass_model,
     spec_to_xml,
 )
-from dyncompare.orbits import MU_EARTH, elements_to_rv  # noqa: E402
+from dyncompare.orbits import MU_EARTH  # noqa: E402
 from dyncompare.reference import basilisk as B  # noqa: E402
 from dyncompare.reference import basilisk_scenarios as S  # noqa: E402
 from dyncompare.reference import validation as V  # noqa: E402
-from dyncompare.scenarios import compare_orbit_multibody  # noqa: E402
+from dyncompare.runner import run_case  # noqa: E402
+from dyncompare.scenarios import compare_orbit, compare_orbit_multibody  # noqa: E402
+from dyncompare.scenarios.common import initial_orbit_state  # noqa: E402
 from dyncompare.spacecraft.description import HingedPanel, Hub, ReactionWheel, Spacecraft  # noqa: E402
 
 pytestmark = pytest.mark.basilisk
 
 REF = S.BASILISK_REFERENCE_FIGURES
 OMEGA0 = np.array([0.010, -0.020, 0.015])
-R0, V0 = elements_to_rv(MU_EARTH, S.default_elements())
+R0, V0 = initial_orbit_state(MU_EARTH)
+ZERO = np.zeros(3)
 
 
 def rel(a, b):
     return abs(a - b) / abs(b)
+
+
+def _multibody_case(extended: bool) -> Case:
+    """The default scenarioCompareOrbitMultibody case of one regime (the spacecraft, its
+    12 deg panels and wheel torques, OMEGA0, the default orbit R0, V0)."""
+    return compare_orbit_multibody.cases(compare_orbit_multibody.validate_parameters())[
+        "extended" if extended else "compact"]
+
+
+def _case(sc, mu, r0, v0, omega0, dt, n_steps, record_every, *, wheel_speeds=None, wheel_torque=None,
+          hinge_theta=None, hinge_theta_dot=None, torque_B=None, translational_only=False) -> Case:
+    """A case from the spacecraft and the former adapter arguments (initial system-CoM
+    state, identity attitude, constant inputs, the grid)."""
+    init = InitialState(r0, v0, omega_BN_B=omega0, wheel_speeds=wheel_speeds, hinge_theta=hinge_theta,
+                        hinge_theta_dot=hinge_theta_dot)
+    inputs = Inputs.build(len(sc.wheels), len(sc.panels), wheel_torque=wheel_torque, torque_B=torque_B)
+    return Case(sc, init, TimeGrid(dt, n_steps, record_every), as_gravity(mu), inputs,
+                translational_only=translational_only)
+
+
+def _on(case: Case, mu, r0, v0, omega0, dt, n_steps, record_every) -> Case:
+    """``case`` with another gravity, initial CoM state and rate, and grid."""
+    init = InitialState(r0, v0, omega_BN_B=omega0, wheel_speeds=case.initial.wheel_speeds,
+                        hinge_theta=case.initial.hinge_theta, hinge_theta_dot=case.initial.hinge_theta_dot)
+    return case.replace(gravity=as_gravity(mu), initial=init, grid=TimeGrid(dt, n_steps, record_every))
+
+
+def _basilisk_scenario(module, **overrides):
+    """``S.basilisk_summary`` with the trajectories kept: the scenario's cases on Basilisk's
+    engines, summarized by the scenario's own ``summarize``; ``summary[label]["bsm"]`` /
+    ``["mujoco"]`` are the Basilisk trajectories (one-case scenarios: ``summary["bsm"]``)."""
+    p = module.validate_parameters(**overrides)
+    cases = module.cases(p)
+    trajectories = {}
+    for label, case in cases.items():
+        ran = run_case(case, [S.BASILISK_ENGINE[e] for e in case.engines])
+        trajectories[label] = {e: ran[S.BASILISK_ENGINE[e]] for e in case.engines}
+    summary = module.summarize(p, cases, trajectories)
+    for label, tr in trajectories.items():
+        block = summary if len(trajectories) == 1 else summary[label]
+        block.update(tr)
+        block["runtime_bsm_s"] = tr["bsm"].runtime_s
+        block["runtime_mujoco_s"] = tr["mujoco"].runtime_s
+    return summary
 
 
 # ------------------------------------------------------------------------------------
@@ -50,17 +98,22 @@ def rel(a, b):
 
 @pytest.fixture(scope="module")
 def orbit():
-    return S.scenario_orbit()
+    return _basilisk_scenario(compare_orbit)
 
 
 @pytest.fixture(scope="module")
-def compact():
-    return S.scenario_orbit_multibody("compact")
+def multibody():
+    return _basilisk_scenario(compare_orbit_multibody)
 
 
 @pytest.fixture(scope="module")
-def extended():
-    return S.scenario_orbit_multibody("extended")
+def compact(multibody):
+    return multibody["compact"]
+
+
+@pytest.fixture(scope="module")
+def extended(multibody):
+    return multibody["extended"]
 
 
 def test_installed_version():
@@ -80,6 +133,11 @@ def test_scenario_orbit_figures(orbit):
     # the two engines integrate the same ODE: round-off (measured 5.19e-8, figure 5.2e-8)
     assert rel(orbit["cross_engine_position_max_m"], ref["cross_engine_position_max_m"]) < 0.02
     assert orbit["bsm"].sigma_BN is None and orbit["mujoco"].sigma_BN is None
+    # the reproduction module computes the same summary
+    shown = S.scenario_orbit()
+    for key in ref:
+        if not key.startswith("runtime"):
+            assert shown[key] == orbit[key], key
 
 
 def test_compact_figures(compact):
@@ -132,23 +190,24 @@ def test_full_orbit_runtimes(compact, extended, orbit):
 
 def test_com_and_hub_origin_conversion():
     """physics.md section 1 (BSM) and 7.8 (MJScene): CoM in, CoM out; hub origin = CoM - c."""
-    sc = S.multibody_spacecraft(True)
-    m, pts = sc.body_mass_distribution()
+    case = _on(_multibody_case(True), MU_EARTH, R0, V0, OMEGA0, 0.1, 0, 1)
+    sc, theta0 = case.spacecraft, case.initial.hinge_theta
+    m, pts = sc.body_mass_distribution(theta0)
     np.testing.assert_allclose(pts[1], [1.973777, 0.0, 0.249494], atol=1e-6)
     np.testing.assert_allclose(pts[2], [-1.973777, 0.0, 0.249494], atol=1e-6)
     assert m.sum() == 700.0
-    c_bsm = sc.system_com_B()
-    c_mj = sc.system_com_B(include_wheels=True)
+    c_bsm = sc.system_com_B(theta0)
+    c_mj = sc.system_com_B(theta0, include_wheels=True)
     np.testing.assert_allclose(c_bsm, [0.0, 0.0, 0.035642], atol=1e-6)
     assert 0 < np.linalg.norm(c_mj - c_bsm) < 1e-9  # the 3e-6 kg of MuJoCo wheels
 
-    r_B, v_B, c = B.mjscene_initial_hub_state(sc, R0, V0, OMEGA0)
+    r_B, v_B, c = B.mjscene_initial_hub_state(case)
     np.testing.assert_array_equal(c, c_mj)
     np.testing.assert_array_equal(r_B, R0 - c_mj)
     np.testing.assert_array_equal(v_B, V0 - np.cross(OMEGA0, c_mj))
 
-    bsm = B.run_spacecraft(sc, MU_EARTH, R0, V0, OMEGA0, 0.1, 0, 1)
-    mj = B.run_mjscene(sc, MU_EARTH, R0, V0, OMEGA0, 0.1, 0, 1)
+    bsm = B.run_spacecraft(case)
+    mj = B.run_mjscene(case)
     for tr, cc in ((bsm, c_bsm), (mj, c_mj)):
         assert tr.t_s.tolist() == [0.0]
         assert np.abs(tr.r_CN_N[0] - R0).max() < 1e-8  # 7e6 m: a few ulp
@@ -166,16 +225,17 @@ def test_mjcf_panel_and_wheel_frames_match_bsm_convention():
     skew = _rotation([0.3, -0.5, 0.8], 0.7)
     sc = Spacecraft(
         Hub(600.0, [400.0, 380.0, 360.0], r_BcB_B=[0.01, -0.02, 0.03]),
-        (ReactionWheel("w", [1.0, 2.0, -0.5], 0.08, 0.05, 1e-6, 0.01),),
-        S.multibody_spacecraft(True).panels
-        + (HingedPanel("skew", 20.0, [5.0, 4.0, 3.0], 0.7, 10.0, 1.0, [0.1, 0.6, -0.2], skew, 0.3),),
+        (ReactionWheel("w", [1.0, 2.0, -0.5], 0.08, 0.05, 1e-6),),
+        _multibody_case(True).spacecraft.panels
+        + (HingedPanel("skew", 20.0, [5.0, 4.0, 3.0], 0.7, 10.0, 1.0, [0.1, 0.6, -0.2], skew),),
     )
     model = mujoco.MjModel.from_xml_string(B.mjcf_from_spacecraft(sc))
     body = lambda name: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)  # noqa: E731
-    np.testing.assert_array_equal(model.body_pos[body("panelP")], [0.8, 0.0, 0.0])
-    np.testing.assert_array_equal(model.body_quat[body("panelP")], [0.0, 0.0, 0.0, 1.0])  # 180 deg about z
-    np.testing.assert_array_equal(model.body_pos[body("panelM")], [-0.8, 0.0, 0.0])
-    np.testing.assert_array_equal(model.body_quat[body("panelM")], [1.0, 0.0, 0.0, 0.0])
+    plus_x, minus_x = sc.panels[0].name, sc.panels[1].name  # the scenario's +x and -x panels
+    np.testing.assert_array_equal(model.body_pos[body(plus_x)], [0.8, 0.0, 0.0])
+    np.testing.assert_array_equal(model.body_quat[body(plus_x)], [0.0, 0.0, 0.0, 1.0])  # 180 deg about z
+    np.testing.assert_array_equal(model.body_pos[body(minus_x)], [-0.8, 0.0, 0.0])
+    np.testing.assert_array_equal(model.body_quat[body(minus_x)], [1.0, 0.0, 0.0, 0.0])
     data = mujoco.MjData(model)
     thetas = [0.21, -0.4, 0.3]
     for p, th in zip(sc.panels, thetas):
@@ -202,9 +262,10 @@ def test_mjcf_panel_and_wheel_frames_match_bsm_convention():
     np.testing.assert_allclose(model.body_subtreemass[hub], 600 + 1e-6 + 120.0)
 
 
-def _compare_free_floating(sc, n=1000, dt=0.02, every=50):
-    b = B.run_spacecraft(sc, 0.0, np.zeros(3), np.zeros(3), OMEGA0, dt, n, every)
-    m = B.run_mjscene(sc, 0.0, np.zeros(3), np.zeros(3), OMEGA0, dt, n, every)
+def _compare_free_floating(case, n=1000, dt=0.02, every=50):
+    case = _on(case, 0.0, ZERO, ZERO, OMEGA0, dt, n, every)
+    b = B.run_spacecraft(case)
+    m = B.run_mjscene(case)
     assert b.n_samples == m.n_samples == n // every + 1
     return {
         "attitude": relative_principal_angle(b.sigma_BN, m.sigma_BN).max(),
@@ -220,7 +281,7 @@ def _compare_free_floating(sc, n=1000, dt=0.02, every=50):
 def test_free_floating_engines_agree():
     """scenarioCompareRwPanels-like (no gravity, 20 s): the engines agree up to the model
     difference of the 1e-6 kg MuJoCo wheels (hinge angles ~5e-10 rad, independent of dt)."""
-    d = _compare_free_floating(S.multibody_spacecraft(True))
+    d = _compare_free_floating(_multibody_case(True))
     assert d["attitude"] < 1e-10 and d["omega"] < 1e-11 and d["wheels"] < 1e-11
     assert d["theta"] < 3e-9 and d["theta_dot"] < 3e-9
     assert d["r_C"] < 1e-12 and d["v_C"] < 1e-13
@@ -230,23 +291,22 @@ def test_free_floating_skewed_geometry_agrees_to_round_off():
     """With negligible wheel masses the two Basilisk engines agree to round-off also for
     skewed wheel axes, a skewed hinge frame, a hinge rate at t = 0, a non-diagonal hub
     inertia and an offset hub CoM: the MJCF conventions match the Basilisk effectors."""
-    base = S.multibody_spacecraft(True)
+    base = _multibody_case(True)
     sc = Spacecraft(
         Hub(600.0, [[400.0, 3.0, -2.0], [3.0, 380.0, 1.0], [-2.0, 1.0, 360.0]], r_BcB_B=[0.02, -0.01, 0.03]),
         (
-            ReactionWheel("a", [1.0, 1.0, 0.0], 0.08, 0.04, 1e-12, 0.01, omega0=5.0),
-            ReactionWheel("b", [0.0, 1.0, -1.0], 0.08, 0.04, 1e-12, -0.02),
-            ReactionWheel("c", [0.2, -0.3, 1.0], 0.08, 0.04, 1e-12, 0.005, omega0=-3.0),
+            ReactionWheel("a", [1.0, 1.0, 0.0], 0.08, 0.04, 1e-12),
+            ReactionWheel("b", [0.0, 1.0, -1.0], 0.08, 0.04, 1e-12),
+            ReactionWheel("c", [0.2, -0.3, 1.0], 0.08, 0.04, 1e-12),
         ),
-        base.panels
-        + (
-            HingedPanel(
-                "skew", 20.0, [5.0, 4.0, 3.0], 0.7, 40.0, 2.0, [0.1, 0.6, -0.2], _rotation([0.3, -0.5, 0.8], 0.7), 0.2,
-                theta_dot0=0.05,
-            ),
-        ),
+        base.spacecraft.panels
+        + (HingedPanel("skew", 20.0, [5.0, 4.0, 3.0], 0.7, 40.0, 2.0, [0.1, 0.6, -0.2],
+                       _rotation([0.3, -0.5, 0.8], 0.7)),),
     )
-    d = _compare_free_floating(sc)
+    theta0 = list(base.initial.hinge_theta)
+    case = _case(sc, 0.0, ZERO, ZERO, OMEGA0, 0.02, 0, 1, wheel_speeds=[5.0, 0.0, -3.0],
+                 wheel_torque=[0.01, -0.02, 0.005], hinge_theta=theta0 + [0.2], hinge_theta_dot=[0.0, 0.0, 0.05])
+    d = _compare_free_floating(case)
     assert d["attitude"] < 1e-12 and d["omega"] < 1e-13 and d["wheels"] < 1e-12
     assert d["theta"] < 1e-12 and d["theta_dot"] < 1e-12
     assert d["r_C"] < 1e-12 and d["v_C"] < 1e-13
@@ -271,7 +331,7 @@ def test_mjscene_model_is_our_mujoco_model():
     geometry, the point mass). MuJoCo's default 6-digit XML would not: on randomized
     parameters it rounds masses, inertias, poses and springs (1e-8..1e-3 relative)."""
     mujoco = pytest.importorskip("mujoco")
-    crafts = [S.multibody_spacecraft(False), S.multibody_spacecraft(True), *_random_spacecraft(3)]
+    crafts = [_multibody_case(False).spacecraft, _multibody_case(True).spacecraft, *_random_spacecraft(3)]
     for sc in crafts:
         ours = multibody_model(sc)
         xml = B.mjcf_from_spacecraft(sc)
@@ -286,10 +346,15 @@ def test_mjscene_model_is_our_mujoco_model():
     xml = B.mjcf_point_mass(mass, inertia)
     assert model_differences(mujoco.MjModel.from_xml_string(xml), point_mass_model(mass, inertia)) == []
     # the names MJScene looks up are the engine's
-    m = mujoco.MjModel.from_xml_string(B.mjcf_from_spacecraft(crafts[1]))
-    for obj, name in ((mujoco.mjtObj.mjOBJ_JOINT, "hub_free"), (mujoco.mjtObj.mjOBJ_JOINT, "rw_x_spin"),
-                      (mujoco.mjtObj.mjOBJ_ACTUATOR, "rw_z_motor"), (mujoco.mjtObj.mjOBJ_JOINT, "panelP_hinge")):
-        assert mujoco.mj_name2id(m, obj, name) >= 0
+    sc = crafts[1]
+    m = mujoco.MjModel.from_xml_string(B.mjcf_from_spacecraft(sc))
+    J, A, BODY = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_BODY
+    names = [(BODY, "hub"), (J, "hub_free")]
+    names += [(BODY, w.name) for w in sc.wheels] + [(J, f"{w.name}_spin") for w in sc.wheels]
+    names += [(A, f"{w.name}_motor") for w in sc.wheels]
+    names += [(BODY, p.name) for p in sc.panels] + [(J, f"{p.name}_hinge") for p in sc.panels]
+    for obj, name in names:
+        assert mujoco.mj_name2id(m, obj, name) >= 0, name
 
 
 def test_wheel_torque_acts_from_t0_and_transverse_inertia_is_unused():
@@ -297,16 +362,17 @@ def test_wheel_torque_acts_from_t0_and_transverse_inertia_is_unused():
     Omega = u t (1/Js + 1/I_core,x) exactly (linear in t, so RK4 is exact); a lag of the
     command would show at the first step."""
     u, js, ic = 0.03, 0.08, 400.0
-    sc = Spacecraft(Hub(600.0, [ic, 380.0, 360.0]), (ReactionWheel("rw_x", [1, 0, 0], js, 0.04, 1e-6, u),))
+    sc = Spacecraft(Hub(600.0, [ic, 380.0, 360.0]), (ReactionWheel("rw_x", [1, 0, 0], js, 0.04, 1e-6),))
+    case = _case(sc, 0.0, ZERO, ZERO, ZERO, 0.1, 10, 1, wheel_torque=[u])
     t = np.arange(11) * 0.1
     for run in (B.run_spacecraft, B.run_mjscene):
-        tr = run(sc, 0.0, np.zeros(3), np.zeros(3), np.zeros(3), 0.1, 10, 1)
+        tr = run(case)
         np.testing.assert_allclose(tr.wheel_speeds[:, 0], u * t * (1 / js + 1 / ic), rtol=1e-12, atol=1e-16)
         np.testing.assert_allclose(tr.omega_BN_B[:, 0], -u * t / ic, rtol=1e-12, atol=1e-18)
     # the balanced model never reads Jt/Jg: factory Js/2 and the description's jt agree bitwise
-    sc = S.multibody_spacecraft(True)
-    a = B.run_spacecraft(sc, MU_EARTH, R0, V0, OMEGA0, 0.1, 200, 50, wheel_transverse="factory")
-    b = B.run_spacecraft(sc, MU_EARTH, R0, V0, OMEGA0, 0.1, 200, 50, wheel_transverse="description")
+    case = _on(_multibody_case(True), MU_EARTH, R0, V0, OMEGA0, 0.1, 200, 50)
+    a = B.run_spacecraft(case, wheel_transverse="factory")
+    b = B.run_spacecraft(case, wheel_transverse="description")
     for name in ("r_CN_N", "v_CN_N", "sigma_BN", "omega_BN_B", "wheel_speeds", "panel_theta", "panel_theta_dot"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
 
@@ -314,13 +380,15 @@ def test_wheel_torque_acts_from_t0_and_transverse_inertia_is_unused():
 def test_external_torque_bsm_attitude_independent_of_orbit():
     """scenarioCompareTorque: the BSM attitude is bit-identical orbiting and at rest; the
     MJScene torque actuator gives the same motion at rest."""
-    sc = Spacecraft(Hub(750.0, [900.0, 800.0, 600.0]), external_torque_B=[0.2, -0.3, 0.4])
+    sc = Spacecraft(Hub(750.0, [900.0, 800.0, 600.0]))
     w0 = [0.02, -0.01, 0.03]
-    orbiting = B.run_spacecraft(sc, MU_EARTH, R0, V0, w0, 0.1, 1000, 10)
-    at_rest = B.run_spacecraft(sc, 0.0, np.zeros(3), np.zeros(3), w0, 0.1, 1000, 10)
+    torque = [0.2, -0.3, 0.4]
+    rest_case = _case(sc, 0.0, ZERO, ZERO, w0, 0.1, 1000, 10, torque_B=torque)
+    orbiting = B.run_spacecraft(_case(sc, MU_EARTH, R0, V0, w0, 0.1, 1000, 10, torque_B=torque))
+    at_rest = B.run_spacecraft(rest_case)
     np.testing.assert_array_equal(orbiting.sigma_BN, at_rest.sigma_BN)
     np.testing.assert_array_equal(orbiting.omega_BN_B, at_rest.omega_BN_B)
-    mj = B.run_mjscene(sc, 0.0, np.zeros(3), np.zeros(3), w0, 0.1, 1000, 10)
+    mj = B.run_mjscene(rest_case)
     assert relative_principal_angle(at_rest.sigma_BN, mj.sigma_BN).max() < 1e-8
     assert np.abs(at_rest.omega_BN_B - mj.omega_BN_B).max() < 1e-12
     # the torque changed the rate
@@ -328,17 +396,17 @@ def test_external_torque_bsm_attitude_independent_of_orbit():
 
 
 def test_recording_grid_and_final_state_only():
-    sc = S.multibody_spacecraft(True)
+    base = _multibody_case(True)
     for run in (B.run_spacecraft, B.run_mjscene):
-        full = run(sc, MU_EARTH, R0, V0, OMEGA0, 0.1, 300, 100)
-        last = run(sc, MU_EARTH, R0, V0, OMEGA0, 0.1, 300, 0)
+        full = run(_on(base, MU_EARTH, R0, V0, OMEGA0, 0.1, 300, 100))
+        last = run(_on(base, MU_EARTH, R0, V0, OMEGA0, 0.1, 300, 0))
         assert full.t_s.tolist() == [0.0, 10.0, 20.0, 30.0]
         assert last.t_s.tolist() == [30.0]
         for name in ("r_CN_N", "v_CN_N", "sigma_BN", "omega_BN_B", "wheel_speeds", "panel_theta", "panel_theta_dot"):
             np.testing.assert_array_equal(getattr(last, name)[0], getattr(full, name)[-1])
             np.testing.assert_array_equal(getattr(full.final, name), getattr(last, name))
         # the end of the horizon off the sampling grid: only in ``final``
-        off = run(sc, MU_EARTH, R0, V0, OMEGA0, 0.1, 250, 100)
+        off = run(_on(base, MU_EARTH, R0, V0, OMEGA0, 0.1, 250, 100))
         assert off.t_s.tolist() == [0.0, 10.0, 20.0] and off.final.t_s.tolist() == [25.0]
         for name in ("r_CN_N", "sigma_BN", "wheel_speeds", "panel_theta"):
             np.testing.assert_array_equal(getattr(off, name), getattr(full, name)[:3])
@@ -347,22 +415,23 @@ def test_recording_grid_and_final_state_only():
         assert np.all(np.sum(full.sigma_BN**2, axis=1) <= 1.0)
         assert full.runtime_s > 0
     assert full.engine == "basilisk_mjscene"
-    pm = B.run_mjscene_point_mass(750.0, [900.0, 800.0, 600.0], MU_EARTH, R0, V0, 10.0, 12, 6)
+    pm = B.run_mjscene_point_mass(_point_mass_case(10.0, 12, 6))
     np.testing.assert_allclose(pm.t_s, [0.0, 60.0, 120.0])
     np.testing.assert_array_equal(pm.r_CN_N[0], R0)
 
 
 def test_argument_checks():
-    sc = S.multibody_spacecraft(False)
+    sc = _multibody_case(False).spacecraft
     with pytest.raises(ValueError, match="translational_only"):
-        B.run_spacecraft(sc, MU_EARTH, R0, V0, OMEGA0, 10.0, 1, 1, translational_only=True)
+        _case(sc, MU_EARTH, R0, V0, OMEGA0, 10.0, 1, 1, translational_only=True)
+    case = _on(_multibody_case(False), MU_EARTH, R0, V0, OMEGA0, 0.1, 1, 1)
     with pytest.raises(ValueError, match="dt"):
-        B.build_spacecraft(sc, MU_EARTH, R0, V0, OMEGA0, 0.0, 1, 1)
+        B.build_spacecraft(case, TimeGrid(0.0, 1, 1))
     with pytest.raises(ValueError, match="record_every"):
-        B.build_mjscene(sc, MU_EARTH, R0, V0, OMEGA0, 0.1, 1, -1)
+        B.build_mjscene(case, TimeGrid(0.1, 1, -1))
     with pytest.raises(ValueError, match="mu"):
-        B.build_spacecraft(sc, -1.0, R0, V0, OMEGA0, 0.1, 1, 1)
-    run = B.build_mjscene_point_mass(750.0, [900.0, 800.0, 600.0], MU_EARTH, R0, V0, 10.0, 1, 1)
+        _on(case, -1.0, R0, V0, OMEGA0, 0.1, 1, 1)
+    run = B.build_mjscene_point_mass(_point_mass_case(10.0, 1, 1))
     run.execute()
     with pytest.raises(RuntimeError):
         run.execute()
@@ -371,8 +440,7 @@ def test_argument_checks():
 def test_worker_subprocess_is_bit_identical(monkeypatch):
     """MJScene runs move to a worker process when another libmujoco is global in this
     process (see the module docstring); the worker returns the same numbers."""
-    sc = S.multibody_spacecraft(True)
-    args = (sc, MU_EARTH, R0, V0, OMEGA0, 0.1, 200, 50)
+    args = (_on(_multibody_case(True), MU_EARTH, R0, V0, OMEGA0, 0.1, 200, 50),)
     here = B.run_spacecraft(*args)
     there = B._run_in_worker("build_spacecraft", args, {})
     for name in ("t_s", "r_CN_N", "v_CN_N", "sigma_BN", "omega_BN_B", "wheel_speeds", "panel_theta", "panel_theta_dot"):
@@ -399,6 +467,12 @@ def test_import_error_names_the_install_command(monkeypatch):
 
 
 # ------------------------------------------------------------------------------------
+
+
+def _point_mass_case(dt, n_steps, record_every) -> Case:
+    """scenarioCompareOrbit's point mass (750 kg, inertia 900/800/600 kg m^2) on the default orbit."""
+    return _case(Spacecraft(Hub(750.0, [900.0, 800.0, 600.0])), MU_EARTH, R0, V0, ZERO, dt, n_steps, record_every,
+                 translational_only=True)
 
 
 def _rotation(axis, angle):

@@ -13,6 +13,7 @@ Needs PyPI ``bsk==2.12.1`` (``pip install -e .[basilisk]``); skipped otherwise.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 
 import numpy as np
@@ -24,6 +25,7 @@ from dyncompare import metrics  # noqa: E402
 from dyncompare.engines.mujoco import capi  # noqa: E402,F401  (our libmujoco loaded first, RTLD_LOCAL)
 from dyncompare.reference import basilisk as B  # noqa: E402
 from dyncompare.reference import validation as V  # noqa: E402
+from dyncompare.runner import run_case  # noqa: E402
 from dyncompare.scenarios import compare_orbit, compare_orbit_multibody  # noqa: E402
 
 pytestmark = pytest.mark.basilisk
@@ -46,6 +48,12 @@ def _run(scenario, regime, **overrides):
     return V.run_case(scenario, regime, horizon_s=HORIZON[scenario], **overrides)
 
 
+def _default_case(scenario, regime):
+    """The scenario's default case of ``regime`` (the case our engines and Basilisk's run)."""
+    module = V._module(scenario)
+    return module.cases(module.validate_parameters())[regime]
+
+
 def _assert_passes(res):
     failures = V.check_tolerances(res)
     assert not failures, "\n".join(failures)
@@ -64,14 +72,11 @@ def test_mjscene_runs_in_process_after_our_engines():
         pytest.skip("DYNCOMPARE_BASILISK_ISOLATE=1 forces the worker subprocess")
     assert not B._libmujoco_in_global_scope()
     assert B.mjscene_in_process(), B._MJ_UNAVAILABLE
-    p = V.horizon_overrides("scenarioCompareOrbitMultibody", 200.0)
-    ours = compare_orbit_multibody.build_mujoco(True, **p)
-    before = ours.execute()
-    e = ours.engine
-    args = (e.sc, e.layout.mu, e.r_CN_N0, e.v_CN_N0, e.omega0_B, ours.dt, ours.n_steps, ours.record_every)
-    here = B.run_mjscene(*args)
-    after = compare_orbit_multibody.build_mujoco(True, **p).execute()
-    there = B._run_in_worker("build_mjscene", args, {})
+    case = V.with_horizon(_default_case("scenarioCompareOrbitMultibody", "extended"), 200.0)
+    before = run_case(case, ["mujoco"])["mujoco"]
+    here = B.run_mjscene(case)
+    after = run_case(case, ["mujoco"])["mujoco"]
+    there = B._run_in_worker("build_mjscene", (case, None), {})
     for name in ("t_s", "r_CN_N", "v_CN_N", "sigma_BN", "omega_BN_B", "wheel_speeds", "panel_theta"):
         np.testing.assert_array_equal(getattr(here, name), getattr(there, name))
         np.testing.assert_array_equal(getattr(before, name), getattr(after, name))
@@ -130,11 +135,12 @@ def test_measured_floor_is_basilisks_own(default_results):
     inside it (compact, 600 s)."""
     res = default_results[("scenarioCompareOrbitMultibody", "compact")]
     ours_floor = res.mujoco_floor[: res.n_grid]
-    e = compare_orbit_multibody.build_mujoco(False, **res.params).engine
-    w = np.array(e.omega0_B)
+    case = V.with_horizon(compare_orbit_multibody.cases(res.params)["compact"], 600.0)
+    assert case.grid.n_steps == res.n_steps and case.grid.record_every == res.record_every
+    w = np.array(case.initial.omega_BN_B)
     w[0] = np.nextafter(w[0], np.inf)
     mjs = res.trajectories["basilisk_mjscene"]
-    mjs2 = B.run_mjscene(e.sc, e.layout.mu, e.r_CN_N0, e.v_CN_N0, w, res.dt, res.n_steps, res.record_every)
+    mjs2 = B.run_mjscene(case.replace(initial=dataclasses.replace(case.initial, omega_BN_B=w)))
     spread = metrics.attitude_difference(mjs.sigma_BN[: res.n_grid], mjs2.sigma_BN).max()
     ours = res.metrics()["mujoco_vs_mjscene"]["attitude_rad"]
     assert 1e-7 < spread < 1e-4 and 1e-7 < ours_floor.max() < 1e-4
