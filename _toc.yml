@@ -12,6 +12,8 @@ chapters:
   - file: book/generated/sweepOrbitDt
   - file: book/generated/benchmarkScaling
   - file: book/overview
+  - file: book/conventions
+  - file: book/equations
   - file: book/reproducing
   - file: book/api
   - file: book/bibliography

@@ -1,16 +1,25 @@
 """Sphinx extension: tables read from ``results/`` when the book is built.
 
-Numbers never get retyped into the book: these directives read the files the scenario
-notebooks wrote (``make results`` / ``make comparison-runtime-tables``) at build time.
+Numbers never get retyped into the book: these directives read the files the notebooks
+wrote (``make book``: ``dyncompare run-all --save-timing``, ``dyncompare bench-basilisk``)
+at build time. The rows come from :mod:`dyncompare_tables` (no Sphinx there, tested on
+made-up results); a missing source shows "not run", never an empty cell.
 
+``{dyncompare-findings}``
+    The headline result of each scenario: ours, Basilisk's engines computed in the same
+    build (``results/validationBasilisk.json``), and the figure of the Basilisk 2.12.1
+    scenario documentation.
+``{dyncompare-validation}``
+    Per validated case, how far our engines are from Basilisk's (same build).
 ``{dyncompare-chapters}``
     The registered scenarios in book order, linked to their chapters, with the first
     sentence of each scenario module's docstring.
 ``{dyncompare-overview}``
     One row per scenario (per regime where a scenario has regimes) from
-    ``results/<scenario>.json``; a scenario whose JSON is missing shows "not run".
+    ``results/<scenario>.json``.
 ``{dyncompare-runtime}``
-    Every ``results/<scenario>_runtime.csv`` present, as written by the runtime protocol.
+    Every runtime CSV present (``<notebook>_runtime.csv``, ``basilisk_runtime.csv``,
+    ``scaling_runtime.csv``), three significant figures, with the speedup explained.
 ``{dyncompare-machine}``
     ``results/machine.json`` (written by ``dyncompare machine``), flattened to key/value rows.
 
@@ -20,145 +29,68 @@ repository's ``results/``). Pages using these directives are re-read on every bu
 
 from __future__ import annotations
 
-import csv
 import json
-import math
+import sys
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 from docutils import nodes
 from sphinx import addnodes
 from sphinx.util import logging
 from sphinx.util.docutils import SphinxDirective
 
-logger = logging.getLogger(__name__)
-
-NOT_RUN = "not run"
-ABSENT = "—"
-
-#: (column header, candidate JSON keys). The two scenarios name the CoM difference differently.
-OVERVIEW_COLUMNS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("Samples", ("n_samples",)),
-    ("BSM vs Kepler [m]", ("bsm_vs_kepler_max_m",)),
-    ("MuJoCo vs Kepler [m]", ("mujoco_vs_kepler_max_m",)),
-    ("BSM vs MuJoCo CoM [m]", ("cross_engine_position_max_m", "cross_engine_orbit_max_m")),
-    ("BSM vs MuJoCo attitude [rad]", ("cross_engine_attitude_max_rad",)),
-    ("BSM vs MuJoCo wheel speed [rad/s]", ("cross_engine_wheel_speed_max_radps",)),
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from dyncompare_tables import (  # noqa: E402
+    ABSENT,
+    EXTRA_RUNTIME_CSVS,
+    NOT_DOCUMENTED,
+    NOT_RUN,
+    OVERVIEW_COLUMNS,
+    OVERVIEW_DISPLAY,
+    SPEEDUP,
+    SPEEDUP_CAPTION,
+    VALIDATION_COLUMNS,
+    documented_figures,
+    findings_rows,
+    flatten,
+    format_value,
+    overview_rows,
+    read_csv,
+    readable_case,
+    regime_label,
+    runtime_rows,
+    short_title,
+    validation_rows,
 )
+
+__all__ = [
+    "ABSENT", "NOT_DOCUMENTED", "NOT_RUN", "OVERVIEW_COLUMNS", "findings_rows", "flatten", "format_value",
+    "overview_rows", "read_csv", "readable_case", "documented_figures", "regime_label", "runtime_rows", "short_title", "validation_rows", "setup",
+]
+
+logger = logging.getLogger(__name__)
 STATIC_DIR = Path(__file__).resolve().parent / "static"
-
-
-# ---------------------------------------------------------------- pure helpers (tested)
-
-
-def format_value(value: Any) -> str:
-    """A JSON value as table text: integers as is, floats to 4 significant digits between
-    1e-3 and 1e5, else 3 in scientific notation (``5.20e-08``)."""
-    if value is None:
-        return ABSENT
-    if isinstance(value, bool):
-        return str(value)
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if not math.isfinite(value):
-            return str(value)
-        if value == 0.0:
-            return "0"
-        if 1e-3 <= abs(value) < 1e5:
-            return f"{value:.4g}"
-        return f"{value:.2e}"
-    if isinstance(value, list):
-        return "[" + ", ".join(format_value(v) for v in value) + "]"
-    return str(value)
-
-
-def _first(data: dict, keys: Iterable[str]) -> Any:
-    for key in keys:
-        if key in data:
-            return data[key]
-    return None
-
-
-def overview_rows(results_dir: Path, scenarios) -> list[dict]:
-    """Rows of the overview table.
-
-    Each row: ``name``, ``title``, ``regime``, ``dt`` and one cell per
-    :data:`OVERVIEW_COLUMNS`; ``status`` is ``"ok"``, ``"not run"`` or ``"invalid"``
-    (with ``error``).
-    """
-    rows = []
-    for info in scenarios:
-        path = Path(results_dir) / f"{info.name}.json"
-        base = {"name": info.name, "title": info.title, "path": path}
-        if not path.is_file():
-            rows.append({**base, "status": NOT_RUN, "regime": ABSENT, "dt": NOT_RUN,
-                         "cells": [NOT_RUN] * len(OVERVIEW_COLUMNS)})
-            continue
-        try:
-            data = json.loads(path.read_text())
-            if not isinstance(data, dict):
-                raise ValueError("top level is not an object")
-        except (OSError, ValueError) as exc:
-            rows.append({**base, "status": "invalid", "error": str(exc), "regime": ABSENT, "dt": ABSENT,
-                         "cells": ["invalid results file"] * len(OVERVIEW_COLUMNS)})
-            continue
-        dt = format_value((data.get("parameters") or {}).get("dt"))
-        regimes = list(getattr(info, "regimes", ()) or ())
-        blocks = [(r, data.get(r)) for r in regimes] if regimes else [(ABSENT, data)]
-        for regime, block in blocks:
-            if not isinstance(block, dict):
-                rows.append({**base, "status": NOT_RUN, "regime": regime, "dt": dt,
-                             "cells": [NOT_RUN] * len(OVERVIEW_COLUMNS)})
-                continue
-            cells = [format_value(_first(block, keys)) for _, keys in OVERVIEW_COLUMNS]
-            rows.append({**base, "status": "ok", "regime": regime, "dt": dt, "cells": cells})
-    return rows
-
-
-def flatten(data: Any, prefix: str = "") -> list[tuple[str, str]]:
-    """Nested JSON as ``("versions.numpy", "2.4.6")`` pairs, in file order."""
-    if isinstance(data, dict):
-        out = []
-        for key, value in data.items():
-            out.extend(flatten(value, f"{prefix}{key}."))
-        return out
-    return [(prefix.rstrip("."), format_value(data))]
-
-
-def read_csv(path: Path) -> tuple[list[str], list[list[str]]]:
-    """Header and rows of a runtime CSV.
-
-    A row with more fields than the header is a first column holding unquoted commas (the
-    case ``Two-body orbit (2 orbits, dt=10 s)``): the trailing fields are the numeric
-    columns, the leading ones are joined back. Short rows are padded.
-    """
-    with open(path, newline="") as fh:
-        rows = [row for row in csv.reader(fh) if row]
-    if not rows:
-        return [], []
-    header, body = rows[0], []
-    n = len(header)
-    for row in rows[1:]:
-        if len(row) > n > 1:
-            row = [",".join(row[: len(row) - n + 1]), *row[len(row) - n + 1:]]
-        body.append(row + [""] * (n - len(row)))
-    return header, body
 
 
 # ---------------------------------------------------------------- docutils
 
 
-def _cell(content: Any) -> nodes.entry:
-    entry = nodes.entry()
-    if isinstance(content, nodes.Node):
-        entry += nodes.paragraph("", "", content)
-    else:
-        entry += nodes.paragraph(text=str(content))
+def _cell(content: Any, classes=()) -> nodes.entry:
+    """A table cell: text, a node, or a list of them (one paragraph each)."""
+    entry = nodes.entry(classes=list(classes))
+    for part in content if isinstance(content, list) else [content]:
+        if isinstance(part, nodes.paragraph):
+            entry += part
+        elif isinstance(part, nodes.Node):
+            entry += nodes.paragraph("", "", part)
+        else:
+            entry += nodes.paragraph(text=str(part))
     return entry
 
 
-def build_table(header: list[Any], rows: list[list[Any]], title: str | None = None, classes=()) -> nodes.table:
+def build_table(header: list[Any], rows: list[list[Any]], title: str | None = None, classes=(),
+                groups: list[tuple[str, int]] | None = None) -> nodes.table:
+    """A docutils table; ``groups`` is an optional first header row of (text, columns spanned)."""
     table = nodes.table(classes=["dyncompare-table", *classes])
     if title:
         table += nodes.title(text=title)
@@ -168,6 +100,14 @@ def build_table(header: list[Any], rows: list[list[Any]], title: str | None = No
         group += nodes.colspec(colwidth=1)
     thead = nodes.thead()
     group += thead
+    if groups:
+        grow = nodes.row()
+        for text, span in groups:
+            entry = _cell(text, classes=["dyncompare-group"] if text else [])
+            if span > 1:
+                entry["morecols"] = span - 1
+            grow += entry
+        thead += grow
     hrow = nodes.row()
     for h in header:
         hrow += _cell(h)
@@ -177,10 +117,21 @@ def build_table(header: list[Any], rows: list[list[Any]], title: str | None = No
     for r in rows:
         row = nodes.row()
         cells = list(r)[: len(header)]
-        for c in cells + [""] * (len(header) - len(cells)):  # docutils needs exactly one entry per column
+        for c in cells + [ABSENT] * (len(header) - len(cells)):  # docutils needs exactly one entry per column
             row += _cell(c)
         tbody += row
     return table
+
+
+def _spans(labels: list[str]) -> list[tuple[str, int]]:
+    """Consecutive equal group labels merged: ["", "a", "a"] -> [("", 1), ("a", 2)]."""
+    out: list[tuple[str, int]] = []
+    for label in labels:
+        if out and label and out[-1][0] == label:
+            out[-1] = (label, out[-1][1] + 1)
+        else:
+            out.append((label, 1))
+    return out
 
 
 def _literal_paragraph(*parts: str | tuple[str]) -> nodes.paragraph:
@@ -189,6 +140,10 @@ def _literal_paragraph(*parts: str | tuple[str]) -> nodes.paragraph:
     for part in parts:
         para += nodes.literal(text=part[0]) if isinstance(part, tuple) else nodes.Text(part)
     return para
+
+
+def _caption(text: str) -> nodes.paragraph:
+    return nodes.paragraph(text=text, classes=["dyncompare-caption"])
 
 
 class _ResultsDirective(SphinxDirective):
@@ -210,6 +165,11 @@ class _ResultsDirective(SphinxDirective):
 
         return list(SCENARIOS.values())
 
+    def notebooks(self):
+        from dyncompare.scenarios.registry import notebooks
+
+        return list(notebooks().values())
+
     def run(self) -> list[nodes.Node]:
         docs = getattr(self.env, "dyncompare_result_docs", set())
         docs.add(self.env.docname)
@@ -220,6 +180,27 @@ class _ResultsDirective(SphinxDirective):
         if path.is_file():
             self.env.note_dependency(str(path))
 
+    def warn(self, message: str) -> None:
+        logger.warning(f"{self.name}: {message}", location=(self.env.docname, self.lineno))
+
+    def chapter_link(self, name: str, text: str) -> nodes.Node:
+        """``text`` linked to the chapter of notebook ``name`` when it is in the book."""
+        docname = f"book/generated/{name}"
+        if docname not in self.env.found_docs:
+            return nodes.Text(text)
+        ref = addnodes.pending_xref(
+            "", refdomain="std", reftype="doc", reftarget=f"/{docname}", refexplicit=True, refwarn=True
+        )
+        ref += nodes.inline(text=text)
+        return ref
+
+    def scenario_cell(self, name: str, title: str, regime: str | None) -> list[nodes.Node]:
+        """The short scenario title linked to its chapter, the regime in words below it."""
+        parts: list[nodes.Node] = [nodes.paragraph("", "", self.chapter_link(name, short_title(title)))]
+        if regime and regime != ABSENT:
+            parts.append(nodes.paragraph(text=regime_label(regime), classes=["dyncompare-regime"]))
+        return parts
+
     def make(self) -> list[nodes.Node]:  # pragma: no cover - abstract
         raise NotImplementedError
 
@@ -227,34 +208,56 @@ class _ResultsDirective(SphinxDirective):
 class OverviewDirective(_ResultsDirective):
     """The results overview: one row per scenario (and regime)."""
 
-    def scenario_cell(self, name: str, title: str, regime: str) -> nodes.Node:
-        """The scenario title, linked to its chapter when the chapter is in the book, and the regime."""
-        docname = f"book/generated/{name}"
-        if docname in self.env.found_docs:
-            label = addnodes.pending_xref(
-                "", refdomain="std", reftype="doc", reftarget=f"/{docname}", refexplicit=True, refwarn=True
-            )
-            label += nodes.inline(text=title)
-        else:
-            label = nodes.Text(title)
-        cell = nodes.inline()
-        cell += label
-        if regime != ABSENT:
-            cell += nodes.Text(": ")
-            cell += nodes.emphasis(text=regime)
-        return cell
-
     def make(self) -> list[nodes.Node]:
         rows = overview_rows(self.results_dir, self.scenarios())
         body = []
         for row in rows:
             self.note(row["path"])
             if row["status"] == "invalid":
-                logger.warning(f"dyncompare-overview: {row['path']} is not valid JSON: {row['error']}",
-                               location=(self.env.docname, self.lineno))
+                self.warn(f"{row['path']} is {row['error']}")
             body.append([self.scenario_cell(row["name"], row["title"], row["regime"]), row["dt"], *row["cells"]])
-        header = ["Scenario", "dt [s]", *[h for h, _ in OVERVIEW_COLUMNS]]
-        return [build_table(header, body, classes=["dyncompare-overview"])]
+        header = ["scenario", "dt [s]", *[h for _, h in OVERVIEW_DISPLAY]]
+        groups = _spans(["", "", *[g for g, _ in OVERVIEW_DISPLAY]])
+        return [build_table(header, body, classes=["dyncompare-overview"], groups=groups)]
+
+
+class FindingsDirective(_ResultsDirective):
+    """The headline result of each scenario: ours, Basilisk's in this build, documented."""
+
+    def make(self) -> list[nodes.Node]:
+        for name in [info.name for info in self.scenarios()] + ["validationBasilisk"]:
+            self.note(self.results_dir / f"{name}.json")
+        rows = findings_rows(self.results_dir, self.scenarios())
+        body = []
+        for row in rows:
+            for problem in row["problems"]:
+                self.warn(problem)
+            body.append([self.scenario_cell(row["scenario"], row["title"], row["regime"]), row["quantity"],
+                         row["ours"], row["basilisk"], row["documented"]])
+        header = ["scenario", "maximum over the run of", "ours", "Basilisk's engines", "Basilisk documentation"]
+        groups = [("", 2), ("computed in this build", 2), ("Basilisk 2.12.1", 1)]
+        return [build_table(header, body, classes=["dyncompare-findings"], groups=groups)]
+
+
+class ValidationDirective(_ResultsDirective):
+    """Per validated case: our engines against Basilisk's, from validationBasilisk.json."""
+
+    def make(self) -> list[nodes.Node]:
+        self.note(self.results_dir / "validationBasilisk.json")
+        status, rows = validation_rows(self.results_dir, self.scenarios())
+        if status not in ("ok", NOT_RUN):
+            self.warn(f"validationBasilisk.json is {status}")
+        body = [[self.scenario_cell(r["scenario"], r["title"], r["regime"]), *r["cells"], r["verdict"]]
+                for r in rows]
+        pairs = [h.split(": ") for h, _, _ in VALIDATION_COLUMNS]
+        header = ["case", *[q for _, q in pairs], "tolerances"]
+        groups = _spans(["", *[p for p, _ in pairs], ""])
+        out: list[nodes.Node] = [build_table(header, body, classes=["dyncompare-validation"], groups=groups)]
+        if status == NOT_RUN:
+            out.append(_literal_paragraph(
+                "Not run in this build: ", ("make book",), " installs Basilisk (PyPI bsk 2.12.1) and runs the "
+                "validation; it was built with ", ("BASILISK=0",), " or without the basilisk extra."))
+        return out
 
 
 def scenario_summary(info) -> str:
@@ -276,14 +279,9 @@ class ChaptersDirective(_ResultsDirective):
     def make(self) -> list[nodes.Node]:
         items = nodes.bullet_list()
         for info in self.scenarios():
-            docname = f"book/generated/{info.name}"
             para = nodes.paragraph()
-            if docname in self.env.found_docs:
-                ref = addnodes.pending_xref(
-                    "", refdomain="std", reftype="doc", reftarget=f"/{docname}", refexplicit=True, refwarn=True
-                )
-                ref += nodes.inline(text=info.title)
-                para += ref
+            if f"book/generated/{info.name}" in self.env.found_docs:
+                para += self.chapter_link(info.name, info.title)
             else:
                 para += nodes.Text(f"{info.title} (not built)")
             para += nodes.Text(" (")
@@ -297,22 +295,37 @@ class ChaptersDirective(_ResultsDirective):
 
 
 class RuntimeDirective(_ResultsDirective):
-    """Every runtime CSV of the registered scenarios, as written."""
+    """Every runtime CSV of the book's notebooks and benchmarks, three significant figures."""
+
+    def sources(self) -> list[tuple[Path, str, str]]:
+        out = []
+        for info in self.notebooks():
+            out.append((self.results_dir / f"{info.name}_runtime.csv", info.title, SPEEDUP_CAPTION))
+        for name, (title, caption) in EXTRA_RUNTIME_CSVS.items():
+            out.append((self.results_dir / name, title, caption))
+        return out
 
     def make(self) -> list[nodes.Node]:
         out: list[nodes.Node] = []
-        for info in self.scenarios():
-            path = self.results_dir / f"{info.name}_runtime.csv"
+        explained = False
+        for path, title, caption in self.sources():
             if not path.is_file():
                 continue
             self.note(path)
-            header, rows = read_csv(path)
+            header, rows = runtime_rows(path, {info.name: info.title for info in self.notebooks()})
             if not header or not rows:
-                logger.warning(f"dyncompare-runtime: {path} has no data rows", location=(self.env.docname, self.lineno))
+                self.warn(f"{path} has no data rows")
                 continue
-            out.append(build_table(header, rows, title=f"{info.title} ({path.name})", classes=["dyncompare-runtime"]))
+            out.append(build_table(header, rows, title=f"{title} ({path.name})", classes=["dyncompare-runtime"]))
+            if SPEEDUP in header:
+                if not explained:
+                    out.append(_caption(caption))
+                    explained = True
+            else:
+                out.append(_caption(caption))
         if not out:
-            out.append(_literal_paragraph("No runtime tables yet: run ", ("make comparison-runtime-tables",), "."))
+            out.append(_literal_paragraph("No runtime tables yet: ", ("make book",), " (or ",
+                                          ("make comparison-runtime-tables",), ") writes them."))
         return out
 
 
@@ -329,9 +342,9 @@ class MachineDirective(_ResultsDirective):
         try:
             data = json.loads(path.read_text())
         except (OSError, ValueError) as exc:
-            logger.warning(f"dyncompare-machine: {path} is not valid JSON: {exc}", location=(self.env.docname, self.lineno))
+            self.warn(f"{path} is not valid JSON: {exc}")
             return [nodes.paragraph(text=f"{path.name} is not valid JSON.")]
-        return [build_table(["Key", "Value"], [list(kv) for kv in flatten(data)], title="results/machine.json",
+        return [build_table(["key", "value"], [list(kv) for kv in flatten(data)], title="results/machine.json",
                             classes=["dyncompare-machine"])]
 
 
@@ -359,6 +372,8 @@ def setup(app):
     app.add_config_value("dyncompare_results_dir", "", "env")
     app.connect("builder-inited", _add_static)
     app.add_css_file("dyncompare.css")
+    app.add_directive("dyncompare-findings", FindingsDirective)
+    app.add_directive("dyncompare-validation", ValidationDirective)
     app.add_directive("dyncompare-chapters", ChaptersDirective)
     app.add_directive("dyncompare-overview", OverviewDirective)
     app.add_directive("dyncompare-runtime", RuntimeDirective)
