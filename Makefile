@@ -1,7 +1,11 @@
 # dyncompare: one entry point for the environment, the results, the book and the tests.
 #
-#   make book    environment, every scenario notebook (papermill), then the Jupyter Book
+#   make book    environment (with the basilisk extra), every notebook (papermill), the Jupyter Book
 #   make test    environment, unit tests and every scenario notebook under nbval
+#
+#   make book BASILISK=0   the same without installing Basilisk (PyPI bsk), for machines
+#                          where it cannot be installed: the validation chapter and every
+#                          Basilisk column of the book then say "not run".
 #
 # Every target that runs Python goes through the project's own virtual environment
 # (.venv, Python 3.11), installed from pyproject.toml with the exact lock
@@ -23,6 +27,18 @@ DYNCOMPARE := $(VENV)/bin/dyncompare
 STAMP := $(VENV)/.stamp-install
 BSK_STAMP := $(VENV)/.stamp-basilisk
 GENERATED := book/generated
+RESULTS := results
+
+# The book is the whole comparison, Basilisk's reference included: BASILISK=1 (default)
+# installs the basilisk extra (bsk==2.12.1, target venv-basilisk) for `make book`.
+BASILISK ?= 1
+ifeq ($(BASILISK),1)
+BOOK_ENV := $(BSK_STAMP)
+else ifeq ($(BASILISK),0)
+BOOK_ENV := $(STAMP)
+else
+$(error BASILISK must be 1 (default: install bsk==2.12.1 for the book) or 0 (opt out), not '$(BASILISK)')
+endif
 
 # Papermill and nbval start kernels through jupyter_client: prefer the kernelspec of the
 # venv over a user-wide one.
@@ -33,7 +49,8 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
         test-unit test-notebooks test-browser benchmark-basilisk clean distclean
 
 help:
-	@echo "make book                       environment + every notebook + Jupyter Book -> _build/html"
+	@echo "make book                       environment with Basilisk + every notebook + Jupyter Book -> _build/html"
+	@echo "make book BASILISK=0            the same without installing Basilisk (its tables say 'not run')"
 	@echo "make test                       environment + unit tests + notebooks under nbval"
 	@echo "make venv                       create .venv (Python 3.11) and install -e .[test,book] with the lock"
 	@echo "make venv-basilisk              also install the basilisk extra (bsk==2.12.1)"
@@ -96,14 +113,21 @@ comparison-runtime-tables: venv
 	$(DYNCOMPARE) run-all --save-timing --output-dir $(GENERATED)
 	$(DYNCOMPARE) machine --output results/machine.json
 
-# The book shows every table the project makes: the runtime tables (so it runs the notebooks
-# with save_timing=True) and, where the basilisk extra is installed, the side-by-side table
-# against Basilisk's engines (written before the notebooks, which display it).
+# The book shows every table the project makes: the side-by-side runtimes against Basilisk's
+# engines (bench-basilisk, written before the notebooks, which display it), the runtime
+# tables (so it runs the notebooks with save_timing=True) and the validation against
+# Basilisk. With BASILISK=0 and no Basilisk installed, Basilisk results of an earlier build
+# are removed first, so the book never shows them as this build's.
 # Jupyter Book 1 builds from the root (where _config.yml and _toc.yml live) into
 # _build/html; the notebooks were executed by papermill (execute_notebooks: off).
-book: venv
+book: $(BOOK_ENV)
+ifeq ($(BASILISK),1)
+	$(DYNCOMPARE) bench-basilisk --trials 3 >/dev/null
+else
 	if $(PY) -c 'import Basilisk' 2>/dev/null; then $(DYNCOMPARE) bench-basilisk --trials 3 >/dev/null; \
-	else echo "basilisk extra not installed: the book shows how to get the Basilisk tables"; fi
+	else echo "BASILISK=0: Basilisk not installed; the validation chapter and the Basilisk columns say 'not run'"; \
+	  rm -f $(RESULTS)/validationBasilisk.json $(RESULTS)/basilisk_runtime.csv $(RESULTS)/basilisk_runtime.json; fi
+endif
 	$(MAKE) comparison-runtime-tables
 	$(VENV)/bin/jupyter-book build . --warningiserror --keep-going
 	@echo "book: $(CURDIR)/_build/html/index.html"

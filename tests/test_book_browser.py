@@ -22,7 +22,9 @@ reader none of these defects:
   "not run"), or a table without body rows;
 * an ``<img>`` whose file is missing or empty, a script or stylesheet from outside the
   book (MathJax is served from ``_static/mathjax``);
-* an internal link to a missing file or anchor.
+* an internal link to a missing file or anchor;
+* a reference to the project's contract files (``scenarios.md``, ``physics.md``, ...), which
+  are not part of the book (its Conventions and Equations pages are).
 
 Every page of ``_toc.yml`` must be in the build, and each notebook chapter must show the
 figures its notebook makes (:data:`EXPECTED_FIGURES`, the figure names of the scenario
@@ -82,6 +84,8 @@ EXPECTED_FIGURES: dict[str, tuple[str, ...]] = {
 NEEDS_BASILISK = {"validationBasilisk": RESULTS_DIR / "validationBasilisk.json"}
 
 FIGURE_AS_TEXT = re.compile(r"<Figure size [^>]*>")
+# the project's contract files are not part of the book: a reader cannot open them
+CONTRACT_FILE = re.compile(r"\b(?:scenarios|physics|series|style)\.md\b|Series scenarios the seeds build on")
 RAW_MATH = re.compile(r"\\\(|\\\[|\$\$")
 RAW_DOLLAR = re.compile(r"(?<![\\$\w])\$(?=\S)[^$\n]{1,200}?(?<=\S)\$(?![\w$])")
 # reStructuredText that reached the page as text (e.g. autodoc output parsed as Markdown)
@@ -371,6 +375,9 @@ def page_defects(html_dir: Path, page: str, html: str) -> list[str]:
 
     for m in FIGURE_AS_TEXT.finditer(all_text):
         defects.append(f"a figure shown as text instead of an image: {m.group(0)!r}")
+    for m in CONTRACT_FILE.finditer(all_text):
+        defects.append(f"refers to {m.group(0)!r}, a file outside the book (link to Conventions or Equations): "
+                       f"{_excerpt(all_text, m, 60)}")
     if "Math input error" in all_text or doc.merror:
         m = re.search(r"Math input error", all_text)
         where = _excerpt(all_text, m) if m else f"{doc.merror} mjx-merror node(s)"
@@ -535,6 +542,8 @@ def _fake_build(tmp_path: Path, body: str) -> tuple[Path, str]:
      '</tbody></table>', "1 empty cell"),
     ("<table><tbody></tbody></table>", "no body rows"),
     ('<img src="missing.svg">', "missing or empty"),
+    ("<p>Names and defaults: scenarios.md, section 2.</p>", "outside the book"),
+    ("<pre># see physics.md section 9</pre>", "outside the book"),
 ])
 def test_page_defects_are_found(tmp_path, body, expected):
     html_dir, html = _fake_build(tmp_path, body)
