@@ -6,16 +6,21 @@ import math
 import numpy as np
 import pytest
 
-from conftest import make_spacecraft, omega0
+from conftest import make_case, make_spacecraft
 from dyncompare.attitude import mrp_to_dcm, principal_angle_between
+from dyncompare.case import Case, InitialState, TimeGrid, as_gravity
 from dyncompare.engines.bsm.engine import BsmEngine
 from dyncompare.integrator import propagate_fixed_step
 from dyncompare.orbits import MU_EARTH
 
 
 def free_engine(with_panels=True, damping=False, torques=False, **kw):
-    sc = make_spacecraft(with_panels, damping=damping, torques=torques, **kw)
-    return BsmEngine(sc, 0.0, np.zeros(3), np.zeros(3), omega0_BN_B=omega0(**kw))
+    return BsmEngine(make_case(with_panels, damping=damping, torques=torques, **kw))
+
+
+def orbit_engine(orbit_rv):
+    """The extended spacecraft (panels, damping, motor torques) on the default orbit."""
+    return BsmEngine(make_case(True, mu=MU_EARTH, r_CN_N=orbit_rv[0], v_CN_N=orbit_rv[1]))
 
 
 def _run(engine, h, n, every, compiled=True):
@@ -35,7 +40,7 @@ def test_initial_com_and_panel_geometry(default_params):
     m, c, c_prime, _, _ = engine.mass_properties(y)
     assert m == pytest.approx(700.0)
     np.testing.assert_allclose(c, [0.0, 0.0, 0.035642], atol=5e-7)  # physics.md section 4
-    _, points = engine.spacecraft.body_mass_distribution()
+    _, points = engine.spacecraft.body_mass_distribution(engine.case.initial.hinge_theta)
     np.testing.assert_allclose(points[1], [1.973777, 0.0, 0.249494], atol=5e-7)
     np.testing.assert_allclose(points[2], [-1.973777, 0.0, 0.249494], atol=5e-7)
 
@@ -83,8 +88,7 @@ def test_compact_energy_conserved_to_round_off():
 
 def test_compiled_kernel_matches_reference_path(orbit_rv):
     """Fast path (numba) against the numpy reference, in orbit with panels, damping and torques."""
-    sc = make_spacecraft(True)
-    engine = BsmEngine(sc, MU_EARTH, *orbit_rv, omega0_BN_B=omega0())
+    engine = orbit_engine(orbit_rv)
     y = engine.initial_state()
     np.testing.assert_allclose(engine.state_derivative(0.0, y, True), engine.state_derivative(0.0, y, False),
                                rtol=1e-13, atol=1e-15)
@@ -113,8 +117,7 @@ def test_shadow_switch_keeps_short_set_and_attitude():
 
 def test_fourth_order_convergence_against_fine_step(orbit_rv):
     """Halving dt divides the error against a fine-step solution by ~16 (attitude, hinge)."""
-    sc = make_spacecraft(True)
-    engine = BsmEngine(sc, MU_EARTH, *orbit_rv, omega0_BN_B=omega0())
+    engine = orbit_engine(orbit_rv)
     T = 20.0
     finals = {h: _run(engine, h, int(round(T / h)), 0)[2] for h in (0.4, 0.2, 0.1, 0.00625)}
     ref = finals[0.00625]
@@ -124,5 +127,7 @@ def test_fourth_order_convergence_against_fine_step(orbit_rv):
 
 
 def test_translational_only_refuses_effectors():
+    # the case refuses it now (engines are built from validated cases only)
     with pytest.raises(ValueError, match="translational_only"):
-        BsmEngine(make_spacecraft(False), MU_EARTH, np.ones(3) * 7e6, np.zeros(3), translational_only=True)
+        Case(make_spacecraft(False), InitialState(np.ones(3) * 7e6, np.zeros(3), wheel_speeds=np.zeros(3)),
+             TimeGrid(10.0, 10, 1), as_gravity(MU_EARTH), translational_only=True)

@@ -4,12 +4,18 @@ import mujoco
 import numpy as np
 import pytest
 
-from conftest import make_spacecraft, omega0
+from conftest import make_case
 from dyncompare.engines.bsm.engine import BsmEngine
-from dyncompare.engines.mujoco.engine import MujocoMultibodyEngine
 from dyncompare.engines.mujoco.model import multibody_model
 from dyncompare.metrics import attitude_difference, position_difference
+from dyncompare.runner import run_case
 from dyncompare.scenarios import compare_orbit
+from dyncompare.scenarios import compare_rw_panels as rw
+
+
+def orbit_runs(**overrides):
+    """Both engines on scenarioCompareOrbit's case."""
+    return run_case(compare_orbit.cases(compare_orbit.validate_parameters(**overrides))["main"])
 
 
 @pytest.mark.parametrize(
@@ -22,8 +28,8 @@ from dyncompare.scenarios import compare_orbit
     ],
 )
 def test_orbit_engines_agree(overrides):
-    bsm = compare_orbit.run_bsm(**overrides)
-    mj = compare_orbit.run_mujoco(**overrides)
+    out = orbit_runs(**overrides)
+    bsm, mj = out["bsm"], out["mujoco"]
     assert position_difference(bsm.r_CN_N, mj.r_CN_N).max() < 1e-6
 
 
@@ -33,7 +39,7 @@ def test_orbit_error_scales_as_dt4():
     errors = {}
     for dt in (40.0, 20.0, 10.0):
         p = compare_orbit.validate_parameters(dt=dt, record_dt=120.0, n_orbits=1.0)
-        for name, traj in (("bsm", compare_orbit.run_bsm(**p)), ("mujoco", compare_orbit.run_mujoco(**p))):
+        for name, traj in orbit_runs(**p).items():
             truth = kepler_truth(p["mu"], orbit_elements(p), traj.t_s)
             errors[name, dt] = position_difference(traj.r_CN_N, truth.r_CN_N).max()
     for name in ("bsm", "mujoco"):
@@ -45,9 +51,10 @@ def test_multibody_free_floating_engines_agree_to_round_off():
     """Free floating with damping and motor torques, 120 s at dt = 0.02 s: hub attitude,
     rates, wheel speeds and hinge angles agree below 1e-9 (the only model difference is
     the 3e-6 kg of MuJoCo wheel bodies, a relative 4e-9 of the mass)."""
-    sc = make_spacecraft(True)
-    b = BsmEngine(sc, 0.0, np.zeros(3), np.zeros(3), omega0_BN_B=omega0()).propagate(0.02, 6000, 25)
-    m = MujocoMultibodyEngine(sc, 0.0, np.zeros(3), np.zeros(3), omega0()).propagate(0.02, 6000, 25)
+    case = rw.cases(rw.validate_parameters())["main"]
+    assert (case.grid.dt, case.grid.n_steps, case.grid.record_every) == (0.02, 6000, 25)
+    out = run_case(case)
+    b, m = out["bsm"], out["mujoco"]
     assert attitude_difference(b.sigma_BN, m.sigma_BN).max() < 1e-9
     assert np.abs(b.omega_BN_B - m.omega_BN_B).max() < 1e-9
     assert np.abs(b.wheel_speeds - m.wheel_speeds).max() < 1e-9
@@ -61,15 +68,16 @@ def test_multibody_free_floating_engines_agree_to_round_off():
 def test_bsm_mass_properties_equal_mujoco_model(theta_deg):
     """System mass, CoM from B and inertia about B of the BSM equal those of the compiled
     MuJoCo model in the same configuration (wheel bodies: 3e-6 kg at B)."""
-    sc = make_spacecraft(True, panel_theta0_deg=theta_deg)
-    engine = BsmEngine(sc, 0.0, np.zeros(3), np.zeros(3))
+    case = make_case(True, panel_theta0_deg=theta_deg, omega0_B=[0.0, 0.0, 0.0])
+    sc = case.spacecraft
+    engine = BsmEngine(case)
     y = engine.initial_state()
     y[0:3] = 0.0
     m_b, c_b, _, I_b, _ = engine.mass_properties(y)
     model = multibody_model(sc)
     data = mujoco.MjData(model)
     for k, p in enumerate(sc.panels):  # set the hinge angles by joint name
-        data.qpos[model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, _panel_joint(model, p.name))]] = p.theta0
+        data.qpos[model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, _panel_joint(model, p.name))]] = case.initial.hinge_theta[k]
     mujoco.mj_kinematics(model, data)
     masses = model.body_mass[1:]
     m_mj = masses.sum()

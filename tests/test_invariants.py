@@ -31,6 +31,7 @@ hypothesis. ``DYNCOMPARE_HYPOTHESIS_SCALE=10`` runs ten times as many examples l
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 
@@ -40,6 +41,7 @@ import pytest
 from hypothesis import HealthCheck, given, note, settings
 from hypothesis import strategies as st
 
+from dyncompare.case import Case, InitialState, PointMassGravity, TimeGrid
 from dyncompare.engines.bsm.engine import BsmEngine
 from dyncompare.engines.mujoco.engine import MujocoMultibodyEngine
 from dyncompare.engines.mujoco.model import multibody_model
@@ -128,18 +130,20 @@ def hubs(draw, principal_axes: bool = False, centred: bool = False) -> Hub:
 
 
 @st.composite
-def wheels(draw, name: str, max_speed: float = 50.0, mass: float = 1e-9) -> ReactionWheel:
+def wheels(draw, name: str, max_speed: float = 50.0, mass: float = 1e-9) -> tuple[ReactionWheel, float]:
+    """``(wheel, initial speed [rad/s])``."""
     js = draw(_num(0.01, 0.2))  # [kg m^2]
     # 2 jt >= js; the thin disc 2 jt = js itself fails MuJoCo's compiler on a skewed axis
     # (test_mujoco_builds_a_thin_disc_wheel_on_a_skewed_axis), so keep 0.1 % off it
     jt = js * draw(_num(0.5005, 2.0))
     # ``mass``: only the MuJoCo wheel bodies carry it (the balanced BSM wheels none)
-    return ReactionWheel(name, draw(unit_vectors), js, jt, mass, 0.0, draw(_num(-max_speed, max_speed)))
+    return ReactionWheel(name, draw(unit_vectors), js, jt, mass), draw(_num(-max_speed, max_speed))
 
 
 @st.composite
-def panels(draw, name: str) -> HingedPanel:
-    return HingedPanel(
+def panels(draw, name: str) -> tuple[HingedPanel, float, float]:
+    """``(panel, theta0 [rad], theta_dot0 [rad/s])``."""
+    panel = HingedPanel(
         name,
         mass=draw(_num(5.0, 100.0)),  # [kg]
         inertia_S=draw(principal_moments(2.0, 50.0)),  # [kg m^2]
@@ -148,9 +152,8 @@ def panels(draw, name: str) -> HingedPanel:
         c=0.0,
         r_HB_B=np.array(draw(st.tuples(*[_num(-2.0, 2.0)] * 3))),  # [m]
         dcm_HB=draw(rotations),
-        theta0=draw(_num(-1.0, 1.0)),  # [rad]
-        theta_dot0=draw(_num(-0.5, 0.5)),  # [rad/s]
     )
+    return panel, draw(_num(-1.0, 1.0)), draw(_num(-0.5, 0.5))
 
 
 @st.composite
@@ -158,33 +161,47 @@ def hub_rates(draw, lo: float = 0.01, hi: float = 0.1) -> np.ndarray:
     return draw(unit_vectors) * draw(_num(lo, hi))  # [rad/s]
 
 
+def initial_state(ws, ps, omega0, r_CN_N=(0.0, 0.0, 0.0), v_CN_N=(0.0, 0.0, 0.0)) -> InitialState:
+    """Attitude identity, hub rate ``omega0``, the drawn wheel speeds and hinge states."""
+    return InitialState(np.asarray(r_CN_N, float), np.asarray(v_CN_N, float), omega_BN_B=np.asarray(omega0, float),
+                        wheel_speeds=np.array([w[1] for w in ws]), hinge_theta=np.array([p[1] for p in ps]),
+                        hinge_theta_dot=np.array([p[2] for p in ps]))
+
+
 @st.composite
 def free_floating_cases(draw, principal_axes: bool = False, wheel_mass: float = 1e-9):
-    """``(spacecraft, omega0_B)``: hub, 0-3 wheels, 0-2 undamped panels, no torques."""
+    """``(spacecraft, initial state)``: hub, 0-3 wheels, 0-2 undamped panels, no torques,
+    free floating at rest at the origin."""
     hub = draw(hubs(principal_axes=principal_axes))
     ws = [draw(wheels(f"rw{i}", mass=wheel_mass)) for i in range(draw(st.integers(0, 3)))]
     ps = [draw(panels(f"panel{i}")) for i in range(draw(st.integers(0, 2)))]
-    sc = Spacecraft(hub, ws, ps)
-    omega0 = draw(hub_rates())
-    note(describe(sc, omega0))
-    return sc, omega0
+    sc = Spacecraft(hub, [w[0] for w in ws], [p[0] for p in ps])
+    init = initial_state(ws, ps, draw(hub_rates()))
+    note(describe(sc, init))
+    return sc, init
 
 
-def describe(sc: Spacecraft, omega0) -> str:
+def describe(sc: Spacecraft, init: InitialState) -> str:
     lines = [f"hub m={sc.hub.mass!r} I={sc.hub.inertia_Bc_B.tolist()!r} r_BcB={sc.hub.r_BcB_B.tolist()!r}",
-             f"omega0_B={np.asarray(omega0).tolist()!r}"]
-    for w in sc.wheels:
-        lines.append(f"wheel g={w.spin_axis_B.tolist()!r} js={w.js!r} jt={w.jt!r} Omega0={w.omega0!r}")
-    for p in sc.panels:
+             f"omega0_B={np.asarray(init.omega_BN_B).tolist()!r}"]
+    for w, Omega0 in zip(sc.wheels, init.wheel_speeds):
+        lines.append(f"wheel g={w.spin_axis_B.tolist()!r} js={w.js!r} jt={w.jt!r} Omega0={float(Omega0)!r}")
+    for p, th, thd in zip(sc.panels, init.hinge_theta, init.hinge_theta_dot):
         lines.append(f"panel m={p.mass!r} I_S={p.inertia_S.tolist()!r} d={p.d!r} k={p.k!r} r_HB={p.r_HB_B.tolist()!r} "
-                     f"HB={p.dcm_HB.tolist()!r} theta0={p.theta0!r} theta_dot0={p.theta_dot0!r}")
+                     f"HB={p.dcm_HB.tolist()!r} theta0={float(th)!r} theta_dot0={float(thd)!r}")
     return "\n".join(lines)
+
+
+def make_case(sc: Spacecraft, init: InitialState, dt: float, n_steps: int, record_every: int,
+              mu: float = 0.0) -> Case:
+    """The case both engines are built from (free space unless ``mu`` > 0)."""
+    return Case(sc, init, TimeGrid(dt, n_steps, record_every), PointMassGravity(mu) if mu > 0 else None)
 
 
 # ---------------------------------------------------------------------------- helpers
 
 
-def rate_bound(sc: Spacecraft, omega0) -> float:
+def rate_bound(sc: Spacecraft, init: InitialState) -> float:
     """An upper bound of the fastest angular rate of the free motion [rad/s].
 
     A panel mode is at most ``sqrt(k (1/I_s2 + 1/I_hub,min))`` (each side's inertia about
@@ -192,16 +209,17 @@ def rate_bound(sc: Spacecraft, omega0) -> float:
     I_hub,min``; the initial hub and hinge rates count as they are.
     """
     i_min = np.linalg.eigvalsh(sc.bsm_hub_inertia)[0]
-    rates = [np.linalg.norm(omega0), sum(w.js * abs(w.omega0) for w in sc.wheels) / i_min]
-    for p in sc.panels:
+    rates = [np.linalg.norm(init.omega_BN_B),
+             sum(w.js * abs(Omega0) for w, Omega0 in zip(sc.wheels, init.wheel_speeds)) / i_min]
+    for p, thd in zip(sc.panels, init.hinge_theta_dot):
         rates.append(math.sqrt(p.k * (1.0 / p.inertia_S[1] + 1.0 / i_min)))
-        rates.append(abs(p.theta_dot0))
+        rates.append(abs(thd))
     return max(rates)
 
 
-def free_step(sc: Spacecraft, omega0, horizon: float = 10.0) -> tuple[float, int]:
+def free_step(sc: Spacecraft, init: InitialState, horizon: float = 10.0) -> tuple[float, int]:
     """``(dt, n_steps)`` over ``horizon`` [s]: ``dt <= min(0.02, 0.025 / rate_bound)``."""
-    dt = min(0.02, 0.025 / rate_bound(sc, omega0))
+    dt = min(0.02, 0.025 / rate_bound(sc, init))
     n = int(math.ceil(horizon / dt))
     return horizon / n, n
 
@@ -268,9 +286,9 @@ def check_conservation(name: str, coarse: dict[str, float], fine: dict[str, floa
 @_settings(40)
 @given(free_floating_cases())
 def test_free_floating_bsm_conserves_momentum_energy_and_com(case):
-    sc, omega0 = case
-    engine = BsmEngine(sc, 0.0, np.zeros(3), np.zeros(3), omega0_BN_B=omega0)
-    dt, n = free_step(sc, omega0)
+    sc, init = case
+    dt, n = free_step(sc, init)
+    engine = BsmEngine(make_case(sc, init, dt, n, n // 10))
     length = spacecraft_length(sc)
     coarse = drifts(*bsm_invariants(engine, states(engine, dt, n, n // 10)), length)
     fine = drifts(*bsm_invariants(engine, states(engine, dt / 2, 2 * n, n // 5)), length)
@@ -281,9 +299,9 @@ def test_free_floating_bsm_conserves_momentum_energy_and_com(case):
 @_settings(40)
 @given(free_floating_cases())
 def test_free_floating_mujoco_conserves_momentum_energy_and_com(case):
-    sc, omega0 = case
-    engine = MujocoMultibodyEngine(sc, 0.0, np.zeros(3), np.zeros(3), omega0)
-    dt, n = free_step(sc, omega0)
+    sc, init = case
+    dt, n = free_step(sc, init)
+    engine = MujocoMultibodyEngine(make_case(sc, init, dt, n, n // 10))
     length = spacecraft_length(sc)
     coarse = drifts(*mujoco_invariants(engine, states(engine, dt, n, n // 10)), length)
     fine = drifts(*mujoco_invariants(engine, states(engine, dt / 2, 2 * n, n // 5)), length)
@@ -301,9 +319,10 @@ def test_free_floating_mujoco_conserves_momentum_energy_and_com(case):
 CROSS_TOL = {"attitude": 1e-9, "omega": 1e-10, "wheel_speeds": 1e-10, "theta": 1e-10, "theta_dot": 1e-10}
 
 
-def cross_differences(sc: Spacecraft, omega0, dt: float, n: int, every: int) -> dict[str, float]:
-    b = BsmEngine(sc, 0.0, np.zeros(3), np.zeros(3), omega0_BN_B=omega0).propagate(dt, n, every, compiled=COMPILED)
-    m = MujocoMultibodyEngine(sc, 0.0, np.zeros(3), np.zeros(3), omega0).propagate(dt, n, every, compiled=COMPILED)
+def cross_differences(sc: Spacecraft, init: InitialState, dt: float, n: int, every: int) -> dict[str, float]:
+    case = make_case(sc, init, dt, n, every)
+    b = BsmEngine(case).propagate(compiled=COMPILED)
+    m = MujocoMultibodyEngine(case).propagate(compiled=COMPILED)
     return {
         "attitude": float(attitude_difference(b.sigma_BN, m.sigma_BN).max()),
         "omega": float(np.abs(b.omega_BN_B - m.omega_BN_B).max()),
@@ -316,10 +335,10 @@ def cross_differences(sc: Spacecraft, omega0, dt: float, n: int, every: int) -> 
 @_settings(40)
 @given(free_floating_cases(wheel_mass=1e-12))
 def test_engines_agree_on_random_free_floating_spacecraft(case):
-    sc, omega0 = case
-    dt, n = free_step(sc, omega0)
-    coarse = cross_differences(sc, omega0, dt, n, n // 10)
-    fine = cross_differences(sc, omega0, dt / 2, 2 * n, 2 * (n // 10))
+    sc, init = case
+    dt, n = free_step(sc, init)
+    coarse = cross_differences(sc, init, dt, n, n // 10)
+    fine = cross_differences(sc, init, dt / 2, 2 * n, 2 * (n // 10))
     note(f"dt={dt!r} n={n} coarse={coarse} fine={fine}")
     for k, v in fine.items():
         assert v <= CROSS_TOL[k], f"{k}: BSM and MuJoCo differ by {v:.3e} > {CROSS_TOL[k]:g} at dt/2"
@@ -341,10 +360,10 @@ def compact_cases(draw):
     the hub origin in both engines, and translation decouples from rotation."""
     hub = draw(hubs(centred=True))
     ws = [draw(wheels(f"rw{i}", max_speed=2.0)) for i in range(draw(st.integers(0, 3)))]
-    sc = Spacecraft(hub, ws)
-    omega0 = draw(hub_rates(0.0, 0.005))
-    note(describe(sc, omega0))
-    return sc, omega0
+    sc = Spacecraft(hub, [w[0] for w in ws])
+    init = initial_state(ws, [], draw(hub_rates(0.0, 0.005)))
+    note(describe(sc, init))
+    return sc, init
 
 
 # Kepler (fine step dt = min(10 s, 0.01 / n_p), n_p the angular rate at periapsis): the CoM
@@ -358,7 +377,7 @@ KEPLER_RATIO = (16.0 / 1.25, 16.0 * 1.25)
 @_settings(40)
 @given(compact_cases(), orbits())
 def test_compact_com_follows_kepler_to_rk4_truncation(case, oe):
-    sc, omega0 = case
+    sc, init = case
     orbit = KeplerOrbit(MU_EARTH, oe)
     n_mean = orbit.mean_motion
     n_peri = n_mean * (1.0 + oe.e) ** 2 / (1.0 - oe.e**2) ** 1.5  # [rad/s] angular rate at periapsis
@@ -367,12 +386,10 @@ def test_compact_com_follows_kepler_to_rk4_truncation(case, oe):
     r0, v0 = elements_to_rv(MU_EARTH, oe)
     errors = {}
     finals = {}
-    for name, make in (
-        ("bsm", lambda: BsmEngine(sc, MU_EARTH, r0, v0, omega0_BN_B=omega0)),
-        ("mujoco", lambda: MujocoMultibodyEngine(sc, MU_EARTH, r0, v0, omega0)),
-    ):
+    orbiting = dataclasses.replace(init, r_CN_N=r0, v_CN_N=v0)
+    for name, make in (("bsm", BsmEngine), ("mujoco", MujocoMultibodyEngine)):
         for h, steps in ((2 * dt, n), (dt, 2 * n)):
-            traj = make().propagate(h, steps, steps // 4, compiled=COMPILED)
+            traj = make(make_case(sc, orbiting, h, steps, steps // 4, mu=MU_EARTH)).propagate(compiled=COMPILED)
             truth, _ = orbit.states(traj.t_s)
             errors[name, h] = np.linalg.norm(traj.r_CN_N - truth, axis=1).max()
             finals[name, h] = traj.r_CN_N[-1]
@@ -420,6 +437,6 @@ def test_mujoco_builds_a_thin_disc_wheel_on_a_skewed_axis():
 def test_mujoco_keeps_a_sub_micron_hub_com_offset():
     hub = Hub(1000.0, np.diag([600.0, 450.0, 330.0]), r_BcB_B=[1e-7, 0.0, 0.0])  # [m]
     sc = Spacecraft(hub)
-    engine = MujocoMultibodyEngine(sc, 0.0, np.zeros(3), np.zeros(3), np.zeros(3))
+    engine = MujocoMultibodyEngine(make_case(sc, InitialState(np.zeros(3), np.zeros(3)), 0.02, 1, 1))
     c_mujoco, _ = engine.initial_com_B()
-    np.testing.assert_allclose(c_mujoco, sc.system_com_B(include_wheels=True), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(c_mujoco, sc.system_com_B([], include_wheels=True), rtol=0, atol=1e-15)

@@ -16,10 +16,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
+from dyncompare.case import Case, InitialState, Inputs, TimeGrid, as_gravity
 from dyncompare.engines.mujoco import MujocoMultibodyEngine, MujocoPointMassEngine, multibody_model
 from dyncompare.integrator import propagate_fixed_step
 from dyncompare.jit import JIT_ENABLED
 from dyncompare.orbits import MU_EARTH, ClassicalElements, KeplerOrbit, elements_to_rv
+from dyncompare.scenarios import compare_orbit
 from dyncompare.spacecraft import HingedPanel, Hub, ReactionWheel, Spacecraft
 
 needs_jit = pytest.mark.skipif(not JIT_ENABLED, reason="the fast path needs numba (JIT disabled)")
@@ -32,34 +34,47 @@ OMEGA0_B = np.array([0.010, -0.020, 0.015])  # [rad/s]
 DEFAULT_ORBIT = ClassicalElements.from_degrees(7000e3, 0.01, 33.3, 48.2, 347.8, 85.3)
 
 
-def make_spacecraft(
-    damping: float = 8.0,
-    torques=(0.010, -0.015, 0.008),
-    wheel_speeds=(0.0, 0.0, 0.0),
-    panels: bool = True,
-    external_torque_B=(0.0, 0.0, 0.0),
-) -> Spacecraft:
+def make_spacecraft(damping: float = 8.0, panels: bool = True) -> Spacecraft:
     """scenarioCompareOrbitMultibody's spacecraft (scenarios.md defaults)."""
     hub = Hub(600.0, np.diag([400.0, 380.0, 360.0]))  # [kg], [kg m^2]
-    wheels = [
-        ReactionWheel(name, axis, js=0.08, jt=0.04, mass=1e-6, motor_torque=u, omega0=w0)
-        for name, axis, u, w0 in zip(("rw_x", "rw_y", "rw_z"), np.eye(3), torques, wheel_speeds)
-    ]
-    common = dict(mass=50.0, inertia_S=[30.0, 20.0, 12.0], d=PANEL_D, k=150.0, c=damping, theta0=THETA0)
+    wheels = [ReactionWheel(name, axis, js=0.08, jt=0.04, mass=1e-6) for name, axis in zip(("rw_x", "rw_y", "rw_z"), np.eye(3))]
+    common = dict(mass=50.0, inertia_S=[30.0, 20.0, 12.0], d=PANEL_D, k=150.0, c=damping)
     plates = [
         HingedPanel("panel_px", r_HB_B=[HINGE_X, 0.0, 0.0], dcm_HB=np.diag([-1.0, -1.0, 1.0]), **common),
         HingedPanel("panel_mx", r_HB_B=[-HINGE_X, 0.0, 0.0], dcm_HB=np.eye(3), **common),
     ]
-    return Spacecraft(hub, wheels, plates if panels else (), external_torque_B=np.array(external_torque_B))
+    return Spacecraft(hub, wheels, plates if panels else ())
+
+
+def make_case(
+    sc: Spacecraft | None = None,
+    torques=(0.010, -0.015, 0.008),
+    wheel_speeds=(0.0, 0.0, 0.0),
+    external_torque_B=(0.0, 0.0, 0.0),
+    omega0_B=OMEGA0_B,
+    mu: float = 0.0,
+    r_CN_N=(0.0, 0.0, 0.0),
+    v_CN_N=(0.0, 0.0, 0.0),
+    grid: TimeGrid | None = None,
+) -> Case:
+    """A case of ``sc`` (default :func:`make_spacecraft`): motor torques [N m], initial wheel
+    speeds [rad/s], body torque [N m], hub rate [rad/s], panels at ``THETA0``, at rest."""
+    sc = make_spacecraft() if sc is None else sc
+    n_w, n_p = len(sc.wheels), len(sc.panels)
+    init = InitialState(np.asarray(r_CN_N, float), np.asarray(v_CN_N, float), omega_BN_B=np.asarray(omega0_B, float),
+                        wheel_speeds=np.asarray(wheel_speeds, float)[:n_w], hinge_theta=np.full(n_p, THETA0),
+                        hinge_theta_dot=np.zeros(n_p))
+    inputs = Inputs.build(n_w, n_p, wheel_torque=np.asarray(torques, float)[:n_w], torque_B=external_torque_B)
+    return Case(sc, init, TimeGrid(0.02, 6000, 250) if grid is None else grid, as_gravity(mu), inputs)
 
 
 def orbit_engine(sc: Spacecraft | None = None) -> MujocoMultibodyEngine:
     r, v = elements_to_rv(MU_EARTH, DEFAULT_ORBIT)
-    return MujocoMultibodyEngine(sc or make_spacecraft(), MU_EARTH, r, v, OMEGA0_B)
+    return MujocoMultibodyEngine(make_case(sc, mu=MU_EARTH, r_CN_N=r, v_CN_N=v))
 
 
-def free_engine(sc: Spacecraft, omega0_B=OMEGA0_B) -> MujocoMultibodyEngine:
-    return MujocoMultibodyEngine(sc, 0.0, np.zeros(3), np.zeros(3), omega0_B)
+def free_engine(case: Case) -> MujocoMultibodyEngine:
+    return MujocoMultibodyEngine(case)
 
 
 def run(engine, h: float, n_steps: int, record_every: int, compiled: bool) -> np.ndarray:
@@ -215,8 +230,8 @@ def test_gravity_force_on_every_body(compiled):
 @pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=needs_jit)])
 def test_external_torque_is_body_fixed(compiled):
     tau_B = np.array([0.2, -0.3, 0.4])  # [N m] scenarioCompareTorque
-    sc = make_spacecraft(torques=(0.0, 0.0, 0.0), panels=False, external_torque_B=tau_B)
-    engine = free_engine(sc, omega0_B=np.zeros(3))
+    sc = make_spacecraft(panels=False)
+    engine = free_engine(make_case(sc, torques=(0.0, 0.0, 0.0), external_torque_B=tau_B, omega0_B=np.zeros(3)))
     y = engine.initial_state()
     q = np.array([0.3, -0.5, 0.7, 0.4])
     y[3:7] = q / np.linalg.norm(q)  # an arbitrary attitude: the torque must follow the hub
@@ -235,9 +250,10 @@ def test_compact_matches_balanced_wheel_equations(compiled):
     """Hub + wheels, spinning and tumbling, against physics.md section 3's closed form:
     ``([I] - sum js g g^T) omega_dot = -omega x [I] omega - sum js Omega omega x g - sum g u``
     and ``Omega_dot = u / js - g . omega_dot``, ``[I]`` = core + the wheel tensors."""
-    sc = make_spacecraft(panels=False, wheel_speeds=(30.0, -20.0, 25.0))
+    sc = make_spacecraft(panels=False)
     omega = np.array([0.3, -0.2, 0.25])  # [rad/s]
-    engine = free_engine(sc, omega0_B=omega)
+    case = make_case(sc, wheel_speeds=(30.0, -20.0, 25.0), omega0_B=omega)
+    engine = free_engine(case)
     y = engine.initial_state()
     q = np.array([0.3, -0.5, 0.7, 0.4])
     y[3:7] = q / np.linalg.norm(q)
@@ -246,12 +262,13 @@ def test_compact_matches_balanced_wheel_equations(compiled):
     inertia = sc.bsm_hub_inertia
     rhs = -np.cross(omega, inertia @ omega)
     lhs = inertia.copy()
-    for w in sc.wheels:
+    speeds, motor = case.initial.wheel_speeds, case.inputs.wheel_torque.at(0.0)
+    for w, Omega, u in zip(sc.wheels, speeds, motor):
         g = w.spin_axis_B
         lhs -= w.js * np.outer(g, g)
-        rhs -= w.js * w.omega0 * np.cross(omega, g) + g * w.motor_torque
+        rhs -= w.js * Omega * np.cross(omega, g) + g * u
     omega_dot = np.linalg.solve(lhs, rhs)
-    wheel_dot = [w.motor_torque / w.js - w.spin_axis_B @ omega_dot for w in sc.wheels]
+    wheel_dot = [u / w.js - w.spin_axis_B @ omega_dot for w, u in zip(sc.wheels, motor)]
     # the 3e-6 kg wheel masses sit at the hub origin and change nothing; what is left is
     # round-off of two different 3x3 solves (measured 6e-15 relative)
     model_tol = 1e-13
@@ -277,11 +294,15 @@ def test_fast_path_equals_reference_in_orbit():
 
 @needs_jit
 def test_point_mass_fast_equals_reference_and_kepler():
+    case = compare_orbit.cases(compare_orbit.validate_parameters())["main"]
+    # two orbits at dt = 10 s, sampled every 60 s (scenarioCompareOrbit)
+    assert (case.grid.dt, case.grid.n_steps, case.grid.record_every) == (10.0, 1164, 6)
+    assert case.spacecraft.hub.mass == 750.0 and np.array_equal(np.diag(case.spacecraft.hub.inertia_Bc_B), [900.0, 800.0, 600.0])
     r, v = elements_to_rv(MU_EARTH, DEFAULT_ORBIT)
-    engine = MujocoPointMassEngine(750.0, [900.0, 800.0, 600.0], MU_EARTH, r, v)
-    h, n_steps = 10.0, 1164  # [s]; two orbits (scenarioCompareOrbit)
-    fast = engine.propagate(h, n_steps, 6, compiled=True)
-    ref = engine.propagate(h, n_steps, 6, compiled=False)
+    assert np.array_equal(case.initial.r_CN_N, r) and np.array_equal(case.initial.v_CN_N, v)
+    engine = MujocoPointMassEngine(case)
+    fast = engine.propagate(compiled=True)
+    ref = engine.propagate(compiled=False)
     assert_allclose(fast.r_CN_N, ref.r_CN_N, rtol=1e-12)
     truth_r, _ = KeplerOrbit.from_classical(MU_EARTH, *dataclasses.astuple(DEFAULT_ORBIT)).states(fast.t_s)
     err = np.linalg.norm(fast.r_CN_N - truth_r, axis=1).max()
@@ -304,8 +325,8 @@ def energy_and_momentum(engine, states: np.ndarray) -> tuple[np.ndarray, np.ndar
 def free_floating(motors: bool = False) -> MujocoMultibodyEngine:
     """scenarioCompareRwPanels' spacecraft without damping, wheels spinning, at rest in space."""
     torques = (0.010, -0.015, 0.008) if motors else (0.0, 0.0, 0.0)  # [N m]
-    sc = make_spacecraft(damping=0.0, torques=torques, wheel_speeds=(30.0, -20.0, 25.0))  # [rad/s]
-    return free_engine(sc)
+    sc = make_spacecraft(damping=0.0)
+    return free_engine(make_case(sc, torques=torques, wheel_speeds=(30.0, -20.0, 25.0)))  # [rad/s]
 
 
 # Conservation tolerance of momentum and CoM over 120 s at dt = 0.02 s: RK4 truncation is
@@ -357,8 +378,9 @@ def test_energy_error_is_rk4_truncation():
 @needs_jit
 def test_fourth_order_convergence():
     """Halving dt divides the error against a fine-step solution by ~2^4, quaternion included."""
-    sc = make_spacecraft(damping=0.0, torques=(0.0, 0.0, 0.0), wheel_speeds=(30.0, -20.0, 25.0))
-    engine = free_engine(sc, omega0_B=np.array([0.3, -0.2, 0.25]))  # [rad/s] brisk, for measurable errors
+    sc = make_spacecraft(damping=0.0)
+    engine = free_engine(make_case(sc, torques=(0.0, 0.0, 0.0), wheel_speeds=(30.0, -20.0, 25.0),
+                                   omega0_B=np.array([0.3, -0.2, 0.25])))  # [rad/s] brisk, for measurable errors
     t_end = 8.0  # [s] about 1.6 panel periods
     fine = run(engine, t_end / 1600, 1600, 0, compiled=True)[0]
     errors = {}
