@@ -7,6 +7,7 @@ import math
 
 import pytest
 
+from dyncompare.case import Case
 from dyncompare.scenarios import SCENARIOS
 from dyncompare.scenarios.registry import notebooks
 from dyncompare.scenarios import compare_orbit as orbit
@@ -64,9 +65,15 @@ def test_every_scenario_module_exposes_the_api():
     for info in SCENARIOS.values():
         mod = info.load()
         assert mod.NAME == info.name
-        for attr in ("PARAMETERS", "validate_parameters", "run", "bench", "build_bsm", "build_mujoco", "plot_results",
-                     "write_json_summary"):
+        # the Case API: parameters -> cases -> summary -> figures -> physics checks
+        for attr in ("PARAMETERS", "validate_parameters", "cases", "summarize", "figures", "check", "run", "bench",
+                     "TIMED", "TIMING_HEADER"):
             assert hasattr(mod, attr), (info.name, attr)
+        for attr in ("validate_parameters", "cases", "summarize", "figures", "check", "run", "bench"):
+            assert callable(getattr(mod, attr)), (info.name, attr)
+        cases = mod.cases(mod.validate_parameters())
+        assert cases and all(isinstance(c, Case) for c in cases.values()), info.name
+        assert set(mod.TIMED) <= set(cases), info.name  # every timed row is a case of the scenario
 
 
 def _parameters_cell(path):
@@ -122,15 +129,25 @@ def test_orbit_defaults_reproduce_basilisk_figures():
 def test_multibody_seed_api(default_params, orbit_rv):
     import numpy as np
 
-    np.testing.assert_allclose(np.diag(mb.hub_inertia_bsm()), [400.16, 380.16, 360.16])
-    m, r = mb.initial_body_mass_distribution(True)
+    from dyncompare.engines.mujoco.model import multibody_model
+    from dyncompare.runner import build_engine
+    from dyncompare.scenarios.common import orbit_elements
+    from dyncompare.scenarios.spacecraft_models import panel_root_dcm
+
+    cases = mb.cases(default_params)
+    compact, extended = cases["compact"], cases["extended"]
+    np.testing.assert_allclose(np.diag(compact.spacecraft.bsm_hub_inertia), [400.16, 380.16, 360.16])
+    m, r = extended.spacecraft.body_mass_distribution(extended.initial.hinge_theta)
     np.testing.assert_allclose(m, [600.0, 50.0, 50.0])
-    r_B, v_B = mb.initial_mujoco_root_state(True, *orbit_rv)
+    # the MuJoCo free joint carries the hub origin: r_BN_N = r_CN_N - c (c with the wheel masses)
+    y0 = build_engine(extended, "mujoco").initial_state()
+    r_B = y0[0:3]
+    np.testing.assert_array_equal(extended.initial.r_CN_N, orbit_rv[0])
     c = (np.array([600.0, 50.0, 50.0, 3e-6])[:, None] * np.vstack([r, np.zeros(3)])).sum(0) / (700.0 + 3e-6)
     np.testing.assert_allclose(orbit_rv[0] - r_B, c, atol=1e-9)
-    np.testing.assert_allclose(mb.panel_root_dcm(0.8), np.diag([-1.0, -1.0, 1.0]))
-    np.testing.assert_allclose(mb.panel_root_dcm(-0.8), np.eye(3))
-    assert mb.mujoco_model(True).nbody == 7  # world, hub, 3 wheels, 2 panels
-    gg = mb.gravity_gradient_rate_estimate()
+    np.testing.assert_allclose(panel_root_dcm(0.8), np.diag([-1.0, -1.0, 1.0]))
+    np.testing.assert_allclose(panel_root_dcm(-0.8), np.eye(3))
+    assert multibody_model(extended.spacecraft).nbody == 7  # world, hub, 3 wheels, 2 panels
+    gg = mb.gravity_gradient_rate_estimate(extended, orbit_elements(default_params).a)
     assert 1e-6 < gg < 3e-6  # 3 n^2 dI / I_mean with dI ~ 2 m_p (x_h + d)^2
     assert mb.horizon(default_params) == pytest.approx(5828.5, abs=1e-9)

@@ -10,6 +10,9 @@ import numpy as np
 import pytest
 
 from dyncompare import metrics
+from dyncompare.attitude.momentum import inertial_angular_momentum
+from dyncompare.case import Case
+from dyncompare.runner import plan, run_case
 from dyncompare.scenarios import SCENARIOS
 from dyncompare.scenarios import compare_rw_panels as rw
 from dyncompare.scenarios import compare_torque as tq
@@ -33,10 +36,12 @@ def test_registry_series_order_and_regimes():
 
 @pytest.mark.parametrize("module", [tq, rw], ids=["torque", "rwpanels"])
 def test_module_api(module):
-    for attr in ("NAME", "PARAMETERS", "validate_parameters", "build_bsm", "build_mujoco", "run_bsm", "run_mujoco",
-                 "plot_results", "write_json_summary", "bench", "run"):
+    for attr in ("NAME", "PARAMETERS", "validate_parameters", "cases", "summarize", "figures", "check", "bench", "run",
+                 "TIMED", "TIMING_HEADER"):
         assert hasattr(module, attr), attr
-        assert attr in module.__all__, attr
+    cases = module.cases(module.validate_parameters())
+    assert all(isinstance(c, Case) for c in cases.values())
+    assert set(module.TIMED) <= set(cases)
     names = [p.name for p in module.PARAMETERS]
     assert len(names) == len(set(names))
     assert names[:12] == ["results_dir", "save_timing", "timing_trials", "mu", "semi_major_axis_m", "eccentricity",
@@ -96,8 +101,10 @@ def test_bench_regimes_are_checked():
         tq.bench("compact")
     with pytest.raises(ValueError, match="regime"):
         rw.bench("orbiting")
-    with pytest.raises(ValueError, match="case"):
-        tq.initial_conditions("nowhere")
+    # the diagnostic case is a case of the scenario but not a timed regime
+    assert "coasting" in tq.cases(tq.validate_parameters())
+    with pytest.raises(ValueError, match="regime"):
+        tq.bench("coasting")
 
 
 def test_bench_returns_the_contract_keys():
@@ -109,30 +116,38 @@ def test_bench_returns_the_contract_keys():
 # ---------------------------------------------------------------- scenarioCompareTorque physics
 
 
+def torque_cases(**params):
+    return tq.cases(tq.validate_parameters(**params))
+
+
 @pytest.fixture(scope="module")
 def torque_short():
     """Both engines, both cases, 30 s."""
-    return {case: {"bsm": tq.run_bsm(case, tf=30.0), "mujoco": tq.run_mujoco(case, tf=30.0)} for case in tq.CASES}
+    cases = torque_cases(tf=30.0)
+    return {case: run_case(cases[case]) for case in tq.CASES}
 
 
 def test_engines_get_the_same_description_and_initial_conditions():
-    mu, r, v = tq.initial_conditions("at_rest")
-    assert mu == 0.0 and not r.any() and not v.any()
-    mu, r, v = tq.initial_conditions("orbiting")
-    assert mu == pytest.approx(3.98600436e14) and np.linalg.norm(r) > 6.9e6
-    mu, r0, v0 = tq.initial_conditions("coasting")
-    assert mu == 0.0 and not r0.any() and np.array_equal(v0, v)
-    b = tq.build_bsm("orbiting").engine
+    cases = torque_cases()
+    c = cases["at_rest"]
+    assert c.mu == 0.0 and c.gravity is None and not c.initial.r_CN_N.any() and not c.initial.v_CN_N.any()
+    c = cases["orbiting"]
+    r, v = c.initial.r_CN_N, c.initial.v_CN_N
+    assert c.mu == pytest.approx(3.98600436e14) and np.linalg.norm(r) > 6.9e6
+    c = cases["coasting"]
+    assert c.mu == 0.0 and not c.initial.r_CN_N.any() and np.array_equal(c.initial.v_CN_N, v)
+    b = plan(cases["orbiting"], "bsm").engine
     assert not b.translational_only and np.array_equal(b.tau_B, [0.2, -0.3, 0.4])
-    m = tq.build_mujoco("orbiting").engine
+    m = plan(cases["orbiting"], "mujoco").engine
     assert m.layout.torque_body == m.model.body("hub").id
-    assert np.array_equal(m.layout.torque_B, [0.2, -0.3, 0.4])
+    n_in = m.layout.wheel_act.size + m.layout.hinge_dof.size  # the torque follows the wheel and hinge inputs
+    assert np.array_equal(m.layout.inp[n_in + 3 : n_in + 6], [0.2, -0.3, 0.4])
     np.testing.assert_allclose(m.model.body_inertia[m.layout.torque_body], [900.0, 800.0, 600.0])
 
 
 def test_mujoco_applies_the_body_torque_in_world_axes():
     """At rest, omega = 0, a non-identity attitude: qacc (body-frame angular) = I^-1 L_B."""
-    run = tq.build_mujoco("at_rest", omega0_B=[0.0, 0.0, 0.0])
+    run = plan(torque_cases(omega0_B=[0.0, 0.0, 0.0])["at_rest"], "mujoco")
     eng = run.engine
     y = eng.initial_state()
     angle = 0.7
@@ -182,19 +197,29 @@ def test_analytic_momentum_quadrature_against_closed_form():
 
 def test_inertial_angular_momentum_identity_and_rotation():
     inertia = np.diag([900.0, 800.0, 600.0])
-    H = tq.inertial_angular_momentum(np.zeros((1, 3)), [[0.02, -0.01, 0.03]], inertia)
+    H = inertial_angular_momentum(np.zeros((1, 3)), [[0.02, -0.01, 0.03]], inertia)
     np.testing.assert_allclose(H[0], [18.0, -8.0, 18.0])
     sigma_90z = [[0.0, 0.0, math.tan(math.pi / 8)]]  # B rotated 90 deg about z: body x is inertial y
-    np.testing.assert_allclose(tq.inertial_angular_momentum(sigma_90z, [[1.0, 0.0, 0.0]], inertia)[0], [0.0, 900.0, 0.0],
+    np.testing.assert_allclose(inertial_angular_momentum(sigma_90z, [[1.0, 0.0, 0.0]], inertia)[0], [0.0, 900.0, 0.0],
                                atol=1e-12)
+
+
+@pytest.fixture(scope="module")
+def momentum_60s():
+    """The momentum check of the scenario on 60 s: its every-step runs, on the record_dt grid."""
+    p = tq.validate_parameters(tf=60.0)
+    cases = tq.cases(p)
+    fine = {f"{m}_fine": run_case(cases[f"{m}_fine"]) for m in tq.CASES}
+    assert all(cases[k].grid.record_every == 1 for k in fine)
+    return tq.momentum(p, fine)
 
 
 @pytest.mark.parametrize("case", list(tq.CASES))
 @pytest.mark.parametrize("engine", ["bsm", "mujoco"])
-def test_angular_momentum_follows_the_analytic_history(case, engine):
+def test_angular_momentum_follows_the_analytic_history(case, engine, momentum_60s):
     """60 s: BSM and MuJoCo at rest ~5e-12 (RK4 truncation), MuJoCo orbiting ~9e-8 (the
     orbital-speed round-off floor)."""
-    t, err = tq.momentum_check(case, engine, tf=60.0)
+    t, err = momentum_60s[case][engine]
     assert t.size == 61 and err[0] == 0.0
     bound = 1e-6 if (engine, case) == ("mujoco", "orbiting") else 1e-10
     assert err.max() < bound, err.max()
@@ -218,7 +243,8 @@ def test_torque_run_writes_the_contract_files(tmp_path):
             assert math.isfinite(block[key]), key
         assert set(block["final_state"]) == {"bsm", "mujoco"}
         assert block["final_state"]["bsm"]["t_s"] == 20.0
-    assert set(result.trajectories) == {"orbiting", "at_rest", "coasting"}
+    assert {"orbiting", "at_rest", "coasting"} <= set(result.trajectories) == set(tq.cases(result.params))
+    assert set(result.trajectories["coasting"]) == {"mujoco"}
 
 
 # ---------------------------------------------------------------- scenarioCompareRwPanels physics
@@ -229,16 +255,21 @@ def rw_short():
     return rw.run(tf=10.0)
 
 
+def rw_case(**params):
+    return rw.cases(rw.validate_parameters(**params))["main"]
+
+
 def test_rwpanels_is_free_floating():
-    for build in (rw.build_bsm, rw.build_mujoco):
-        planned = build(tf=10.0)
+    for engine in ("bsm", "mujoco"):
+        planned = plan(rw_case(tf=10.0), engine)
         assert planned.n_steps == 500 and planned.record_every == 25
-    b = rw.build_bsm().engine
-    assert b.mu == 0.0 and not b.r_CN_N0.any() and not b.v_CN_N0.any()
+    case = rw_case()
+    b = plan(case, "bsm").engine
+    assert b.mu == 0.0 and not b.case.initial.r_CN_N.any() and not b.case.initial.v_CN_N.any()
     assert len(b.spacecraft.wheels) == 3 and len(b.spacecraft.panels) == 2
-    m = rw.build_mujoco().engine
-    assert m.layout.mu == 0.0 and not m.r_CN_N0.any() and not m.v_CN_N0.any()
-    assert rw.wheel_mass_fraction() == pytest.approx(3e-6 / 700.000003)
+    m = plan(case, "mujoco").engine
+    assert m.layout.mu == 0.0 and not m.case.initial.r_CN_N.any() and not m.case.initial.v_CN_N.any()
+    assert rw.wheel_mass_fraction(case.spacecraft) == pytest.approx(3e-6 / 700.000003)
 
 
 def test_rwpanels_engines_agree_to_round_off(rw_short):
@@ -258,8 +289,8 @@ def test_rwpanels_engines_agree_to_round_off(rw_short):
 
 
 def test_bsm_ignores_the_wheel_mass():
-    a = rw.run_bsm(tf=2.0)
-    b = rw.run_bsm(tf=2.0, rw_mass=1e-12)
+    a = run_case(rw_case(tf=2.0), ["bsm"])["bsm"]
+    b = run_case(rw_case(tf=2.0, rw_mass=1e-12), ["bsm"])["bsm"]
     assert np.array_equal(a.sigma_BN, b.sigma_BN) and np.array_equal(a.panel_theta, b.panel_theta)
 
 
