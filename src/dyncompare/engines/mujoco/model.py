@@ -9,7 +9,8 @@ Names (kept predictable for the engine and the tests):
 * point mass: body ``"body"``, slide joints ``"x"``, ``"y"``, ``"z"``;
 * multibody: body ``"hub"`` with free joint ``"hub_free"``; one body per wheel named after
   the wheel, hinge joint ``"<wheel>_spin"``, motor actuator ``"<wheel>_motor"``; one body
-  per panel named after the panel, hinge joint ``"<panel>_hinge"``.
+  per panel named after the panel, hinge joint ``"<panel>_hinge"``; per hinged chain the
+  nested bodies ``"<chain>_seg<i>"`` with joints ``"<chain>_hinge<i>"`` (:mod:`.chain_model`).
 """
 
 from __future__ import annotations
@@ -155,7 +156,7 @@ def multibody_spec(sc: Spacecraft) -> mujoco.MjSpec:
     hub.explicitinertial = True
     hub.mass = sc.hub.mass
     hub.ipos = sc.hub.r_BcB_B.tolist()
-    set_body_inertia(hub, sc.hub.inertia_Bc_B)
+    set_body_inertia(hub, sc.core_inertia)
 
     for w in sc.wheels:
         body = hub.add_body(name=w.name, pos=[0.0, 0.0, 0.0])
@@ -185,6 +186,12 @@ def multibody_spec(sc: Spacecraft) -> mujoco.MjSpec:
             damping=[p.c, 0.0, 0.0],
             springref=0.0,
         )
+
+    if sc.chains:
+        from .chain_model import add_chain  # noqa: PLC0415  (chain_model builds on this module)
+
+        for chain in sc.chains:
+            add_chain(hub, chain)
     return spec
 
 
