@@ -15,5 +15,6 @@ chapters:
   - file: book/conventions
   - file: book/equations
   - file: book/reproducing
+  - file: book/compare_your_own
   - file: book/api
   - file: book/bibliography
