@@ -26,7 +26,7 @@ from dyncompare.engines.mujoco import capi  # noqa: E402,F401  (our libmujoco lo
 from dyncompare.reference import basilisk as B  # noqa: E402
 from dyncompare.reference import validation as V  # noqa: E402
 from dyncompare.runner import run_case  # noqa: E402
-from dyncompare.scenarios import compare_orbit, compare_orbit_multibody  # noqa: E402
+from dyncompare.scenarios import compare_orbit, compare_orbit_multibody, compare_torque  # noqa: E402
 
 pytestmark = pytest.mark.basilisk
 
@@ -220,32 +220,33 @@ def test_extended_full_orbit_side_by_side():
 
 def test_step_convention_explains_the_30s_residual():
     """Basilisk steps with h = dt_ns * 1e-9: for dt = 30 s that is 30.000000000000004, one
-    ulp off 30. Our runs use the same convention (engines.base.tick_step), and with it our
-    BSM is bit-identical to Basilisk's; stepping with h = 30 exactly leaves ~1e-7 m."""
-    from dyncompare.engines.base import tick_step
+    ulp off 30. Our runs use the same convention (the case's TimeGrid.h, applied by the
+    runner), and with it our BSM is bit-identical to Basilisk's; stepping with h = 30
+    exactly leaves ~1e-7 m."""
+    from dyncompare.case import tick_step
+    from dyncompare.integrator import propagate_fixed_step
+    from dyncompare.runner import build_engine, plan
 
     assert tick_step(30.0) == 30.000000000000004 and tick_step(10.0) == 10.0
-    run = compare_orbit.build_bsm(dt=30.0, n_orbits=0.5)
-    e = run.engine
-    bsk = B.run_spacecraft(e.spacecraft, e.mu, e.r_CN_N0, e.v_CN_N0, e.omega0_BN_B, run.dt, run.n_steps,
-                           run.record_every, translational_only=True)
-    ours = run.execute()
-    exact_h = e.propagate(30.0, run.n_steps, run.record_every)
+    case = compare_orbit.cases(compare_orbit.validate_parameters(dt=30.0, n_orbits=0.5))["main"]
+    assert case.grid.h == 30.000000000000004
+    bsk = plan(case, "basilisk_bsm").execute()
+    ours = plan(case, "bsm").execute()
+    engine = build_engine(case, "bsm")
+    rhs, post, args = engine.kernels(True)
+    g = case.grid
+    _, states, _, _ = propagate_fixed_step(rhs, post, engine.initial_state(), 30.0, g.n_steps, g.record_every, args,
+                                           compiled=True)
     np.testing.assert_array_equal(ours.r_CN_N, bsk.r_CN_N)
-    assert 0 < np.abs(exact_h.r_CN_N - bsk.r_CN_N).max() < 1e-6
+    assert 0 < np.abs(states[:, 0:3] - bsk.r_CN_N).max() < 1e-6
 
 
-def test_same_description_is_required():
-    b = compare_orbit_multibody.build_bsm(True, n_orbits=0.02)
-    m = compare_orbit_multibody.build_mujoco(True, n_orbits=0.02, panel_k=151.0)
-    with pytest.raises(ValueError, match="different spacecraft"):
-        V.basilisk_runs(b, m)
-    m = compare_orbit_multibody.build_mujoco(True, n_orbits=0.02, omega0_B=[0.0, 0.0, 0.0])
-    with pytest.raises(ValueError, match="different states"):
-        V.basilisk_runs(b, m)
-    m = compare_orbit_multibody.build_mujoco(True, n_orbits=0.03)
-    with pytest.raises(ValueError, match="grids"):
-        V.basilisk_runs(b, m)
+def test_all_four_engines_come_from_one_case():
+    """Basilisk's runs are the runner's engines of the very case ours run: same grid."""
+    case = compare_orbit_multibody.cases(compare_orbit_multibody.validate_parameters(n_orbits=0.02))["extended"]
+    runs = V.basilisk_runs(case)
+    assert runs["bsm"].engine.case is case and runs["mujoco"].engine.case is case
+    assert runs["bsm"].grid == runs["mujoco"].grid == case.grid
 
 
 def test_bad_arguments():
@@ -268,7 +269,8 @@ def test_horizon_overrides_land_on_the_grid():
     assert res.mujoco_floor is None
     res = V.run_case("scenarioCompareOrbit", horizon_s=600.0)
     assert res.tf_s == 600.0 and res.n_grid == 11
-    assert V.horizon_overrides("scenarioCompareTorque", 119.6, record_dt=1.0) == {"tf": 120.0}
+    torque = compare_torque.cases(compare_torque.validate_parameters(record_dt=1.0))["orbiting"]
+    assert V.with_horizon(torque, 119.6).grid.n_steps * torque.grid.dt == pytest.approx(120.0)
 
 
 def test_tables_and_summary(default_results):
