@@ -241,47 +241,158 @@ def test_machine_writes_the_description(capsys, tmp_path):
     assert data["python"].startswith("3.11")
 
 
-def test_bench_delegates_its_arguments(capsys, monkeypatch):
-    import dyncompare.timing as timing
-
+def test_bench_passes_checked_arguments_and_prints_one_json_object(capsys, monkeypatch):
+    module = SCENARIOS["scenarioCompareOrbitMultibody"].load()
     seen = []
-    monkeypatch.setattr(timing, "bench_main", lambda argv: seen.append(argv) or 0, raising=False)
-    status, _, err = run_cli(capsys, "bench", "--regime", "compact", "scenarioCompareOrbitMultibody")
+
+    def fake_bench(regime=None, trials=5, **params):
+        seen.append((regime, trials, params))
+        return {"scenario": module.NAME, "regime": regime, "steps": 1, "trials": trials, "bsm_s": 1.0, "mujoco_s": 2.0}
+
+    monkeypatch.setattr(module, "bench", fake_bench)
+    status, out, err = run_cli(capsys, "bench", "--regime", "compact", "scenarioCompareOrbitMultibody", "--trials", "2",
+                               "-p", "dt=0.1")
     assert status == 0, err
-    assert seen == [["--regime", "compact", "scenarioCompareOrbitMultibody"]]
+    assert seen == [("compact", 2, {"dt": 0.1})]
+    assert json.loads(out)["mujoco_s"] == 2.0 and len(out.strip().splitlines()) == 1
 
 
-def test_bench_basilisk_without_an_implementation_is_a_clear_error(capsys, monkeypatch):
-    import dyncompare.timing as timing
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["bench", "scenarioCompareOrbitMultibody"], "needs --regime"),
+        (["bench", "scenarioCompareOrbit", "--regime", "compact"], "no regimes"),
+        (["bench", "scenarioCompareOrbit", "--trials", "0"], "--trials"),
+        (["bench", "scenarioDoesNotExist"], "unknown scenario"),
+        (["bench", "scenarioCompareOrbit", "-p", "dt=-1"], "'dt'"),
+        (["bench-basilisk", "--trials", "0"], "--trials"),
+    ],
+)
+def test_bench_usage_errors_are_one_line(capsys, argv, message):
+    status, out, err = run_cli(capsys, *argv)
+    assert status == cli.EXIT_USAGE
+    assert out == "" and len(err.strip().splitlines()) == 1 and message in err, err
 
-    monkeypatch.delattr(timing, "bench_basilisk_main", raising=False)
+
+def test_bench_blow_up_is_one_error_line_and_exit_1(capsys, monkeypatch):
+    from dyncompare.integrator import PropagationError
+
+    module = SCENARIOS["scenarioCompareOrbit"].load()
+
+    def blowing_up(regime=None, trials=5, **params):
+        raise PropagationError("bsm: non-finite state at step 2 (t = 0.04 s): r_BN_N[0] = nan")
+
+    monkeypatch.setattr(module, "bench", blowing_up)
+    status, out, err = run_cli(capsys, "bench", "scenarioCompareOrbit")
+    assert status == cli.EXIT_FAILED and out == ""
+    assert err.strip().splitlines() == ["error: bench scenarioCompareOrbit failed: bsm: non-finite state at step 2 "
+                                        "(t = 0.04 s): r_BN_N[0] = nan"]
+
+
+def test_bench_basilisk_without_basilisk_is_a_clear_error(capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "dyncompare.reference.basilisk_benchmark", None)  # import fails
     status, _, err = run_cli(capsys, "bench-basilisk")
     assert status == cli.EXIT_USAGE
-    assert "bench_basilisk_main" in err and len(err.strip().splitlines()) == 1
+    assert "basilisk extra" in err and len(err.strip().splitlines()) == 1
+
+
+# ---------------------------------------------------------------- errors found while the cases are built
+
+
+def _case_check(**params):
+    """What a Case constructor does deep inside validation: refuse an unaffordable case."""
+    raise ValueError("case 'main': n_steps = 1e+17 is too many: expected at most 1e+09 steps (dt, n_orbits)")
+
+
+def _validating_deep_inside(**params):
+    return _case_check(**params)
+
+
+@pytest.mark.parametrize("argv", [["run", "scenarioCompareOrbit"], ["run-all"], ["run-all", "--only", "scenarioCompareOrbit"],
+                                  ["bench", "scenarioCompareOrbit"]])
+def test_a_value_error_from_building_the_cases_is_one_error_line(capsys, monkeypatch, recorded_runs, tmp_path, argv):
+    """Not only the parameter checks: any ValueError raised while the scenario builds its
+    cases, before a notebook starts, is one ``error:`` line, exit 2, nothing run or written."""
+    module = SCENARIOS["scenarioCompareOrbit"].load()
+    monkeypatch.setattr(module, "validate_parameters", _validating_deep_inside)
+    monkeypatch.setattr(module, "bench", lambda regime=None, trials=5, **p: _validating_deep_inside(**p))
+    monkeypatch.chdir(tmp_path)
+    options = ["--results-dir", str(tmp_path / "out")] if argv[0] != "bench" else []
+    status, out, err = run_cli(capsys, *argv, *options)
+    assert status == cli.EXIT_USAGE
+    assert out == ""
+    assert err.strip().splitlines() == ["error: case 'main': n_steps = 1e+17 is too many: expected at most 1e+09 steps "
+                                        "(dt, n_orbits)"]
+    assert recorded_runs == []
+    assert list(tmp_path.iterdir()) == []
 
 
 # ---------------------------------------------------------------- a real kernel
 
+#: what jupyter's kernel printed on every run before its sockets were encrypted
+TCP_WARNING = "Kernel is running over TCP without encryption"
 
-def test_run_notebook_uses_this_interpreter_and_injects_parameters(tmp_path):
-    """papermill through notebook_runner: the kernel is this environment's Python, cwd the root."""
+
+def _notebook(path: Path, *sources: str) -> Path:
+    """A notebook with a ``parameters`` cell (``x = 1``, ``label = 'default'``) and ``sources``."""
     nb = nbformat.v4.new_notebook()
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     params = nbformat.v4.new_code_cell("x = 1\nlabel = 'default'")
     params.metadata["tags"] = ["parameters"]
-    nb.cells = [
-        params,
-        nbformat.v4.new_code_cell(
-            "import json, os, sys\n"
-            f"open({str(tmp_path / 'probe.json')!r}, 'w').write(json.dumps("
-            "{'x': x, 'label': label, 'executable': sys.executable, 'cwd': os.getcwd()}))"
-        ),
-    ]
-    source = tmp_path / "probe.ipynb"
-    nbformat.write(nb, source)
+    nb.cells = [params] + [nbformat.v4.new_code_cell(source) for source in sources]
+    nbformat.write(nb, path)
+    return path
+
+
+def test_run_notebook_uses_this_interpreter_and_injects_parameters(tmp_path, capfd):
+    """papermill through notebook_runner: the kernel is this environment's Python, cwd the
+    root; the kernel prints nothing of its own (fd-level capture sees the kernel's stderr)."""
+    source = _notebook(
+        tmp_path / "probe.ipynb",
+        "import json, os, sys\n"
+        f"open({str(tmp_path / 'probe.json')!r}, 'w').write(json.dumps("
+        "{'x': x, 'label': label, 'executable': sys.executable, 'cwd': os.getcwd()}))",
+    )
     out = notebook_runner.run_notebook(source, tmp_path / "out" / "probe.ipynb", {"x": 2.5, "label": "set"})
     assert out.is_file()
     probe = json.loads((tmp_path / "probe.json").read_text())
     assert probe["x"] == 2.5 and probe["label"] == "set"
     assert Path(probe["executable"]).resolve() == Path(sys.executable).resolve()
     assert Path(probe["cwd"]).resolve() == REPO_ROOT.resolve()
+    _, err = capfd.readouterr()
+    assert TCP_WARNING not in err, err
+    assert "[IPKernelApp]" not in err, err
+
+
+def test_a_failing_notebook_shows_its_traceback_and_the_kernels_real_errors(tmp_path, capfd, monkeypatch):
+    """``dyncompare run`` on a notebook that raises: the cell's traceback, then one
+    ``error:`` line, exit 1. The kernel's quieting drops only the TCP warning and its
+    shutdown-interrupt record: an error the kernel itself logs still reaches the terminal."""
+    import types
+
+    source = _notebook(
+        tmp_path / "failing.ipynb",
+        "from ipykernel.kernelapp import IPKernelApp\n"
+        "log = IPKernelApp.instance().log\n"
+        "log.error('KeyboardInterrupt caught in kernel.')  # what jupyter_client's shutdown interrupt provokes\n"
+        "log.error('a real kernel error')",
+        "def ratio(v):\n    return v / 0\nratio(x)",
+    )
+    module = types.ModuleType("probe_module")
+    module.PARAMETERS = []
+    module.validate_parameters = lambda **params: params
+    info = types.SimpleNamespace(name="probeFailing", notebook=source, module="probe_module", load=lambda: module,
+                                 regimes=())
+    monkeypatch.setattr(cli, "_scenario", lambda name: info)
+    output = tmp_path / "out" / "failing.ipynb"
+    status = cli.main(["run", "probeFailing", "--output-notebook", str(output)])
+    _, err = capfd.readouterr()
+    assert status == cli.EXIT_FAILED, err
+    lines = err.strip().splitlines()
+    assert lines[-1] == f"error: probeFailing failed in cell 3: ZeroDivisionError: division by zero (executed notebook: {output})"
+    traceback = "\n".join(lines[:-1])
+    assert "ZeroDivisionError" in traceback and "----> 2     return v / 0" in traceback, err
+    assert "\x1b[" not in err  # not a terminal: no colour codes
+    assert "[IPKernelApp] ERROR | a real kernel error" in err
+    assert TCP_WARNING not in err and "KeyboardInterrupt" not in err, err
+    assert output.is_file()

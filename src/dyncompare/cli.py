@@ -4,7 +4,9 @@ Every command iterates :data:`dyncompare.scenarios.registry.SCENARIOS`; each sce
 exposes ``PARAMETERS`` (a list of :class:`~dyncompare.scenarios.parameters.Param`) and
 ``validate_parameters(**params)``, which raises ``ValueError`` naming the parameter.
 ``run`` validates first and writes nothing on a bad value: one ``error: ...`` line on
-stderr, exit status 2. Notebooks run through :mod:`dyncompare.notebook_runner` (papermill).
+stderr, exit status 2. Notebooks run through :mod:`dyncompare.notebook_runner` (papermill);
+a notebook that raises prints its cell's traceback and one ``error:`` line, exit status 1.
+``bench`` and ``bench-basilisk`` time the engines in this process (:mod:`dyncompare.timing`).
 
 Examples
 --------
@@ -15,6 +17,7 @@ Examples
     dyncompare run scenarioCompareOrbitMultibody -p "rw_torque=[0.02, 0, 0]" -p n_orbits=0.5
     dyncompare run-all --save-timing
     dyncompare machine --output results/machine.json
+    dyncompare bench scenarioCompareOrbitMultibody --regime extended --trials 3
 """
 
 from __future__ import annotations
@@ -22,12 +25,9 @@ from __future__ import annotations
 import argparse
 import ast
 import datetime as _dt
-import importlib
-import importlib.metadata
 import json
 import os
-import platform
-import subprocess
+import re
 import sys
 from pathlib import Path
 from typing import Any, Sequence
@@ -38,8 +38,6 @@ from .paths import BOOK_DIR, REPO_ROOT, RESULTS_DIR, resolve_results_dir
 EXIT_USAGE = 2  # bad scenario, parameter or option: nothing was written
 EXIT_FAILED = 1  # a notebook raised while running
 GENERATED_DIR = BOOK_DIR / "generated"
-#: Distributions whose versions go into the machine description.
-VERSIONED = ("numpy", "scipy", "numba", "mujoco", "matplotlib", "papermill", "bsk")
 
 
 class CliError(Exception):
@@ -128,8 +126,23 @@ def _absolute_results_dir(value: Any) -> Any:
     return value
 
 
+def _checked(function, *args, **kwargs):
+    """``function(*args, **kwargs)`` with a ``ValueError`` or ``TypeError`` raised anywhere
+    inside it (a parameter check, or a check made while the cases are built) turned into a
+    :class:`CliError`: one ``error:`` line, exit status 2."""
+    try:
+        return function(*args, **kwargs)
+    except (ValueError, TypeError) as exc:
+        raise CliError(str(exc)) from None
+
+
 def validated_parameters(info, assignments: Sequence[str], results_dir: str | None, save_timing: bool) -> dict:
     """The parameters to inject into the notebook, checked by the scenario module.
+
+    This is the notebook-independent pre-validation of ``run`` and ``run-all``: the scenario
+    module's ``validate_parameters`` (which builds and checks whatever it needs) runs in this
+    process, before any kernel starts, and any ``ValueError``/``TypeError`` it raises is one
+    ``error:`` line with exit status 2 (:func:`_checked`).
 
     Only the names the user gave are returned (the notebook keeps its own defaults for the
     rest); values are the ones ``validate_parameters`` coerced, when it returns a mapping.
@@ -146,35 +159,40 @@ def validated_parameters(info, assignments: Sequence[str], results_dir: str | No
     validate = getattr(module, "validate_parameters", None)
     if validate is None:
         raise CliError(f"module {module.__name__} does not define validate_parameters")
-    try:
-        checked = validate(**params)
-    except (ValueError, TypeError) as exc:
-        raise CliError(str(exc)) from None
+    checked = _checked(validate, **params)
     if isinstance(checked, dict):
         params = {name: checked.get(name, value) for name, value in params.items()}
     return params
 
 
 def _run_one(info, params: dict, output: Path) -> None:
+    from papermill.exceptions import PapermillExecutionError
+
     from .notebook_runner import run_notebook
 
-    try:
-        from papermill.exceptions import PapermillExecutionError
-    except ImportError:  # pragma: no cover - papermill is a dependency
-        PapermillExecutionError = RuntimeError  # type: ignore[misc,assignment]
     shown = ", ".join(f"{k}={v!r}" for k, v in params.items()) or "defaults"
     print(f"running {info.name} ({shown}) -> {output}", file=sys.stderr)
     try:
         run_notebook(info.notebook, output, params)
     except PapermillExecutionError as exc:
+        print(_traceback_text(exc), file=sys.stderr)
         raise _Failed(
             f"{info.name} failed in cell {exc.exec_count}: {exc.ename}{': ' + exc.evalue if exc.evalue else ''}"
             f" (executed notebook: {output})"
         ) from None
 
 
+_ANSI_ESCAPE = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
+
+
+def _traceback_text(exc) -> str:
+    """The failing cell's traceback (as the notebook shows it; colours only on a terminal)."""
+    text = "\n".join(getattr(exc, "traceback", None) or [f"{exc.ename}: {exc.evalue}"])
+    return text if sys.stderr.isatty() else _ANSI_ESCAPE.sub("", text)
+
+
 class _Failed(Exception):
-    """A notebook failed while running: one ``error:`` line, exit status 1."""
+    """A notebook (or a benchmark) failed while running: one ``error:`` line, exit status 1."""
 
 
 def _check_notebook(info) -> None:
@@ -250,91 +268,62 @@ def cmd_run_all(args) -> int:
     return 0
 
 
-def _delegate(function: str, argv: list[str]) -> int:
+def cmd_bench(args) -> int:
+    """``dyncompare bench``: the runtime protocol on one case; one JSON object on stdout with
+    exactly the keys ``scenario``, ``regime``, ``steps``, ``trials``, ``bsm_s``, ``mujoco_s``."""
+    _check_trials(args.trials)
+    info = _scenario(args.scenario)
+    module = _module(info)
+    if args.regime is None and info.regimes:
+        raise CliError(f"{info.name} needs --regime, one of: {', '.join(info.regimes)}")
+    params = parse_assignments(args.param, _param_spec(module))
+    result = _measured(f"bench {info.name}", module.bench, regime=args.regime, trials=args.trials, **params)
+    print(json.dumps(result))
+    return 0
+
+
+def cmd_bench_basilisk(args) -> int:
+    """``dyncompare bench-basilisk``: our engines and Basilisk's on every case; writes
+    ``basilisk_runtime.csv`` and ``.json`` into the results folder, prints the cases."""
+    _check_trials(args.trials)
     try:
-        timing = importlib.import_module("dyncompare.timing")
-    except ModuleNotFoundError as exc:
-        if exc.name != "dyncompare.timing":
-            raise
-        raise CliError(f"dyncompare.timing is not available yet, so '{function}' cannot run") from None
-    entry = getattr(timing, function, None)
-    if entry is None:
-        raise CliError(f"dyncompare.timing does not define {function}(argv) yet")
-    status = entry(argv)
-    return int(status or 0)
+        from .reference.basilisk_benchmark import run_benchmark
+    except ImportError as exc:
+        raise CliError(f"bench-basilisk needs the basilisk extra ({exc})") from None
+    out = _measured("bench-basilisk", run_benchmark, args.trials, _absolute_results_dir(args.results_dir))
+    print(json.dumps(out["cases"], indent=2))
+    return 0
+
+
+def _check_trials(trials: int) -> None:
+    if trials < 1:
+        raise CliError(f"--trials = {trials!r} is invalid: expected an integer >= 1")
+
+
+def _measured(name: str, function, *args, **kwargs):
+    """A benchmark run: bad values are usage errors (exit 2), a propagation that blows up
+    is one ``error:`` line with exit status 1, like a failing notebook."""
+    from .integrator import PropagationError
+
+    try:
+        return _checked(function, *args, **kwargs)
+    except PropagationError as exc:
+        raise _Failed(f"{name} failed: {exc}") from None
 
 
 def machine_description() -> dict[str, Any]:
-    """CPU, cores, memory, OS, Python and the versions the results depend on."""
-    timing = None
-    try:
-        timing = importlib.import_module("dyncompare.timing")
-    except ModuleNotFoundError as exc:
-        if exc.name != "dyncompare.timing":
-            raise
-    commit = _git("rev-parse", "HEAD")
-    provenance = {
-        "git_commit": commit,
-        "git_dirty": None if commit is None else bool(_git("status", "--porcelain", "--untracked-files=no")),
+    """The machine description of :func:`dyncompare.timing.machine_description` (CPU, cores,
+    OS, versions), with where and when it was written (commit, dirty tree, UTC time)."""
+    from .io import git_commit
+    from .timing import machine_description as described
+
+    commit = git_commit()  # 40 hex digits, "-dirty" appended for a modified tree
+    return {
+        **described(),
+        "git_commit": None if commit is None else commit.removesuffix("-dirty"),
+        "git_dirty": None if commit is None else commit.endswith("-dirty"),
         "generated_utc": _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat(),
     }
-    if timing is not None and hasattr(timing, "machine_description"):
-        # the timing module owns the description; add where and when it was written
-        description = dict(timing.machine_description())
-        for key, value in provenance.items():
-            description.setdefault(key, value)
-        return description
-    cpuinfo = _read("/proc/cpuinfo")
-    models = [line.split(":", 1)[1].strip() for line in cpuinfo.splitlines() if line.startswith("model name")]
-    cores = {
-        tuple(v for k, v in (kv.split(":", 1) for kv in block.splitlines() if ":" in kv) if k.strip() in ("physical id", "core id"))
-        for block in cpuinfo.split("\n\n")
-        if "core id" in block
-    }
-    mem_kib = next((int(line.split()[1]) for line in _read("/proc/meminfo").splitlines() if line.startswith("MemTotal:")), None)
-    try:
-        usable = len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
-        usable = os.cpu_count()
-    from .jit import JIT_ENABLED
-
-    return {
-        "cpu_model": models[0] if models else (platform.processor() or platform.machine()),
-        "logical_cpus": os.cpu_count(),
-        "usable_cpus": usable,
-        "physical_cores": len(cores) or None,
-        "memory_gib": round(mem_kib / 2**20, 1) if mem_kib else None,
-        "machine": platform.machine(),
-        "os": platform.platform(),
-        "python": platform.python_version(),
-        "python_implementation": platform.python_implementation(),
-        "dyncompare": __version__,
-        "versions": {name: _version(name) for name in VERSIONED},
-        "jit_enabled": JIT_ENABLED,
-        **provenance,
-    }
-
-
-def _read(path: str) -> str:
-    try:
-        return Path(path).read_text()
-    except OSError:
-        return ""
-
-
-def _version(dist: str) -> str | None:
-    try:
-        return importlib.metadata.version(dist)
-    except importlib.metadata.PackageNotFoundError:
-        return None
-
-
-def _git(*args: str) -> str | None:
-    try:
-        out = subprocess.run(["git", *args], cwd=REPO_ROOT, capture_output=True, text=True, timeout=10)
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return out.stdout.strip() if out.returncode == 0 else None
 
 
 def cmd_machine(args) -> int:
@@ -390,21 +379,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--output", default=str(RESULTS_DIR / "machine.json"), metavar="PATH", help="'-' for stdout")
     p.set_defaults(func=cmd_machine)
 
-    p = sub.add_parser("bench", help="runtime protocol (delegates to dyncompare.timing.bench_main)", add_help=False)
-    p.set_defaults(func=lambda args: _delegate("bench_main", args.rest))
-    p = sub.add_parser("bench-basilisk", help="Basilisk benchmark (dyncompare.timing.bench_basilisk_main)", add_help=False)
-    p.set_defaults(func=lambda args: _delegate("bench_basilisk_main", args.rest))
+    p = sub.add_parser("bench", help="runtime protocol on one case: one JSON object (median seconds per engine)")
+    p.add_argument("scenario", help="scenario name (see 'dyncompare list')")
+    p.add_argument("--regime", default=None, help="the case, for scenarios with regimes (see 'dyncompare list')")
+    p.add_argument("--trials", type=int, default=5, help="measured trials per engine, after one warm-up (default 5)")
+    p.add_argument("-p", "--param", action="append", default=[], metavar="NAME=VALUE", help="set a scenario parameter")
+    p.set_defaults(func=cmd_bench)
+
+    p = sub.add_parser("bench-basilisk", help="our engines and Basilisk's side by side (needs the basilisk extra)")
+    p.add_argument("--trials", type=int, default=5, help="measured trials per engine, after one warm-up (default 5)")
+    p.add_argument("--results-dir", metavar="DIR", help=f"where basilisk_runtime.csv/.json go (default {RESULTS_DIR})")
+    p.set_defaults(func=cmd_bench_basilisk)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
-    args, rest = parser.parse_known_args(argv)
-    if args.command in ("bench", "bench-basilisk"):
-        args.rest = rest  # the timing module parses its own options
-    elif rest:
-        parser.error(f"unrecognized arguments: {' '.join(rest)}")
+    args = parser.parse_args(argv)
     try:
         return args.func(args)
     except CliError as exc:

@@ -113,18 +113,6 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
-def figure_svg_bytes(fig) -> bytes:
-    """A matplotlib figure as deterministic SVG bytes (project style, fixed hash salt, no date)."""
-    import io as _io
-
-    from .plotting import project_style
-
-    buf = _io.BytesIO()
-    with project_style():
-        fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
-    return buf.getvalue()
-
-
 class ResultSet:
     """Files of one scenario run, staged in memory and written together.
 
@@ -150,7 +138,10 @@ class ResultSet:
         self.add_text(name, json_text(data))
 
     def add_figure(self, name: str, fig) -> None:
-        self.add_bytes(name, figure_svg_bytes(fig))
+        """Stage a matplotlib figure as the SVG of :func:`dyncompare.plotting.figure_svg_bytes`."""
+        from . import plotting  # matplotlib only for the runs that write figures
+
+        self.add_bytes(name, plotting.figure_svg_bytes(fig))
 
     @property
     def names(self) -> list[str]:

@@ -4,10 +4,22 @@ The CLI (``dyncompare run`` / ``run-all``) and ``make results`` go through
 :func:`run_notebook`. The kernel is the ``python3`` kernelspec, and :func:`ensure_kernel`
 makes sure that name starts *this* interpreter (the project's ``.venv``), not a kernel
 registered by some other installation.
+
+The kernel is quiet: a run prints only the project's own output (and, when a cell raises,
+its traceback, which the CLI prints from the executed notebook).
+
+- Its sockets are encrypted (CurveZMQ keys provisioned by the kernel manager,
+  :func:`_transport_encryption`), so it no longer warns "Kernel is running over TCP
+  without encryption" on every run.
+- Its log drops one record, the ``KeyboardInterrupt caught in kernel.`` that jupyter_client's
+  shutdown (SIGINT first, then a shutdown request) provokes when it reaches the kernel
+  still inside a handler, as it does right after a failing cell (:class:`ShutdownInterruptFilter`).
+  Every other record of the kernel, and anything else it writes to stderr, still shows.
 """
 
 from __future__ import annotations
 
+import logging
 import os
 import shutil
 import sys
@@ -17,6 +29,38 @@ from typing import Any, Mapping
 from .paths import REPO_ROOT
 
 KERNEL_NAME = "python3"
+#: the kernel's log message that :class:`ShutdownInterruptFilter` drops
+SHUTDOWN_INTERRUPT_MESSAGE = "KeyboardInterrupt caught in kernel"
+
+
+class ShutdownInterruptFilter(logging.Filter):
+    """Drop the kernel's ``KeyboardInterrupt caught in kernel.`` record, nothing else.
+
+    Installed in the kernel process by :func:`_kernel_arguments` (``IPKernelApp.logging_config``).
+    The interrupt it reports is jupyter_client's own, sent on every shutdown; a cell that is
+    really interrupted still fails with its ``KeyboardInterrupt`` traceback.
+    """
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return not str(record.msg).startswith(SHUTDOWN_INTERRUPT_MESSAGE)
+
+
+def _kernel_arguments() -> list[str]:
+    """Command-line options for the kernel: the console log handler gets the filter."""
+    config = {
+        "filters": {"shutdown_interrupt": {"()": f"{__name__}.{ShutdownInterruptFilter.__name__}"}},
+        "handlers": {"console": {"filters": ["shutdown_interrupt"]}},
+    }
+    return [f"--IPKernelApp.logging_config={config!r}"]
+
+
+def _transport_encryption() -> str:
+    """The kernel manager's policy: CurveZMQ keys for the kernel where pyzmq has libsodium
+    ('auto': used when the kernelspec declares ``supported_encryption: curve``, as
+    ipykernel's does), plain TCP (and the kernel's warning about it) otherwise."""
+    import zmq
+
+    return "auto" if zmq.has("curve") else "disabled"
 
 
 def _same_interpreter(executable: str) -> bool:
@@ -92,6 +136,7 @@ def run_notebook(
         When a cell fails; the partially executed notebook is still written to ``output``.
     """
     import papermill
+    from traitlets.config import Config
 
     ensure_kernel(kernel_name)
     output = Path(output)
@@ -104,5 +149,7 @@ def run_notebook(
         cwd=str(cwd),
         progress_bar=progress_bar,
         log_output=log_output,
+        config=Config(KernelManager={"transport_encryption": _transport_encryption()}),
+        extra_arguments=_kernel_arguments(),
     )
     return output

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from contextlib import contextmanager
 
 import matplotlib as mpl
@@ -59,12 +60,18 @@ def new_figure(nrows: int = 1, ncols: int = 1, figsize=None, **kwargs):
     return fig, ax
 
 
+def figure_svg_bytes(fig) -> bytes:
+    """A matplotlib figure as deterministic SVG bytes (project style, fixed hash salt, no date)."""
+    buf = io.BytesIO()
+    with project_style():
+        fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
+    return buf.getvalue()
+
+
 def show(fig) -> None:
     """Display a figure in a notebook as the same SVG that is written to the results
     (``image/svg+xml`` output, so the executed notebook and the book carry the figure)."""
     from IPython.display import SVG, display
-
-    from .io import figure_svg_bytes
 
     display(SVG(data=figure_svg_bytes(fig)))
 

@@ -8,10 +8,8 @@ propagation alone with recorders off; the median is reported.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import io
-import json
 import os
 import platform
 import statistics
@@ -83,61 +81,3 @@ def machine_description() -> dict:
         "system": f"{platform.system()} {platform.release()} {platform.machine()}",
         **environment_versions(),
     }
-
-
-def bench(scenario: str, regime: str | None = None, trials: int = 5, **params) -> dict:
-    """``dyncompare bench``: one JSON-ready dict with exactly the keys ``scenario``,
-    ``regime``, ``steps``, ``trials``, ``bsm_s``, ``mujoco_s``."""
-    from .scenarios.registry import get
-
-    info = get(scenario)
-    if regime is None and info.regimes:
-        raise ValueError(f"{scenario} needs --regime, one of: {', '.join(info.regimes)}")
-    return info.load().bench(regime=regime, trials=trials, **params)
-
-
-def _parse_assignments(items: list[str]) -> dict:
-    from .cli import parse_value  # one parser for -p name=value everywhere
-
-    out = {}
-    for item in items:
-        if "=" not in item:
-            raise ValueError(f"-p expects name=value, got {item!r}")
-        name, value = item.split("=", 1)
-        out[name.strip()] = parse_value(value)
-    return out
-
-
-def bench_main(argv: list[str]) -> int:
-    """``dyncompare bench SCENARIO [--regime R] [--trials N] [-p name=value ...]``: prints
-    one JSON object (scenario, regime, steps, trials, bsm_s, mujoco_s)."""
-    ap = argparse.ArgumentParser(prog="dyncompare bench", description=bench_main.__doc__)
-    ap.add_argument("scenario")
-    ap.add_argument("--regime", default=None)
-    ap.add_argument("--trials", type=int, default=5)
-    ap.add_argument("-p", dest="params", action="append", default=[], metavar="name=value")
-    args = ap.parse_args(argv)
-    try:
-        result = bench(args.scenario, args.regime, args.trials, **_parse_assignments(args.params))
-    except ValueError as exc:
-        print(f"error: {exc}", file=__import__("sys").stderr)
-        return 2
-    print(json.dumps(result))
-    return 0
-
-
-def bench_basilisk_main(argv: list[str]) -> int:
-    """``dyncompare bench-basilisk [--trials N] [--results-dir DIR]``: our engines and
-    Basilisk's on every case; writes results/basilisk_runtime.csv."""
-    ap = argparse.ArgumentParser(prog="dyncompare bench-basilisk", description=bench_basilisk_main.__doc__)
-    ap.add_argument("--trials", type=int, default=5)
-    ap.add_argument("--results-dir", default=None)
-    args = ap.parse_args(argv)
-    try:
-        from .reference.basilisk_benchmark import run_benchmark
-    except ImportError as exc:
-        print(f"error: {exc}", file=__import__("sys").stderr)
-        return 2
-    out = run_benchmark(args.trials, args.results_dir)
-    print(json.dumps(out["cases"], indent=2))
-    return 0
