@@ -1,6 +1,9 @@
-"""Shared fixtures: the reference spacecraft of the multibody scenarios, the default orbit."""
+"""Shared fixtures (the reference spacecraft of the multibody scenarios, the default orbit)
+and the test categories: one marker per test, and a summary line per category."""
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 import pytest
@@ -30,3 +33,102 @@ def make_spacecraft(with_panels=True, damping=True, torques=True, **overrides):
 
 def omega0(**overrides):
     return np.array(mb.validate_parameters(**overrides)["omega0_B"])
+
+
+# ---------------------------------------------------------------- test categories
+#
+# Every collected test gets exactly one category marker, so the counts say what they test
+# (most tests by number are bad-input cases of the parameter validators). Select with
+# ``pytest -m physics``, ``pytest -m "not input_validation"``, ...; the terminal summary
+# prints one line per category. Rules, first match wins:
+#
+# 1. an nbval cell of a notebook                                  -> notebook
+# 2. a test already marked browser / basilisk (needs Chromium / bsk) -> that marker
+# 3. a bad-input test of a validator (by its name, :data:`INPUT_VALIDATION`) -> input_validation
+# 4. by test module (:data:`BY_MODULE`)                           -> engine / physics
+# 5. anything else (CLI, files, determinism, notebooks in sync)   -> no marker, "other"
+
+#: the category markers, in the order of the summary (registered in pyproject.toml)
+CATEGORIES = ("physics", "engine", "input_validation", "notebook", "basilisk", "browser")
+OTHER = "other"
+
+#: tests of the validators' bad inputs: every parameter of every scenario, each bad value
+INPUT_VALIDATION = re.compile(r"bad_(value|input|parameter|argument)|inconsistent_parameters|usage_errors|refuses_bad|rejects")
+
+#: test module -> category of its tests (rules 1-3 first)
+BY_MODULE = {
+    "test_bsm_engine": "engine",
+    "test_mujoco_engine": "engine",
+    "test_integrator": "engine",
+    "test_orbits": "physics",
+    "test_cross_engine": "physics",
+    "test_invariants": "physics",
+    "test_torque_rwpanels": "physics",
+    "test_sweep": "physics",
+}
+
+_CATEGORY = pytest.StashKey[dict]()  # nodeid -> category
+
+#: terminal-reporter statistics -> the outcome counted; later rows win (an error in teardown
+#: after a passed call counts as failed)
+_OUTCOMES = (("passed", "passed"), ("xpassed", "passed"), ("skipped", "skipped"), ("xfailed", "skipped"),
+             ("failed", "failed"), ("error", "failed"))
+
+
+def category(item: pytest.Item) -> str:
+    """The one category of ``item`` (rules above)."""
+    if item.path.suffix == ".ipynb":
+        return "notebook"
+    for name in ("browser", "basilisk"):
+        if item.get_closest_marker(name) is not None:
+            return name
+    if INPUT_VALIDATION.search(getattr(item, "originalname", item.name)):
+        return "input_validation"
+    return BY_MODULE.get(item.path.stem, OTHER)
+
+
+@pytest.hookimpl(tryfirst=True)  # before -m deselects by these markers
+def pytest_collection_modifyitems(config, items):
+    categories = config.stash.setdefault(_CATEGORY, {})
+    for item in items:
+        categories[item.nodeid] = name = category(item)
+        if name != OTHER:
+            item.add_marker(getattr(pytest.mark, name))
+
+
+def outcomes(stats: dict) -> dict[str, str]:
+    """nodeid -> "passed" | "failed" | "skipped" | "deselected", from the terminal reporter's
+    statistics (a test missing from it was not run: ``-x`` stopped the session first)."""
+    out = {}
+    for key, outcome in _OUTCOMES:
+        for report in stats.get(key, []):
+            nodeid = getattr(report, "nodeid", "")
+            if nodeid:
+                out[nodeid] = outcome
+    for item in stats.get("deselected", []):
+        out[item.nodeid] = "deselected"
+    return out
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    """One line per category: collected, passed, failed (errors too), skipped (xfailed too),
+    and deselected (``-m``/``-k``) or not run (``-x``) where there are any."""
+    categories = config.stash.get(_CATEGORY, {})
+    if not categories:
+        return
+    seen = outcomes(terminalreporter.stats)
+    terminalreporter.section("tests by category")
+    for name in CATEGORIES + (OTHER,):
+        ids = [nodeid for nodeid, c in categories.items() if c == name]
+        if not ids:
+            continue
+        if config.option.collectonly:
+            terminalreporter.write_line(f"{name:<17}{len(ids):>6} collected")
+            continue
+        counts = {k: sum(seen.get(i) == k for i in ids) for k in ("passed", "failed", "skipped", "deselected")}
+        not_run = len(ids) - sum(counts.values())
+        terminalreporter.write_line(
+            f"{name:<17}{len(ids):>6} collected {counts['passed']:>6} passed {counts['failed']:>6} failed "
+            f"{counts['skipped']:>6} skipped" + (f" {counts['deselected']:>6} deselected" if counts["deselected"] else "")
+            + (f" {not_run:>6} not run" if not_run else "")
+        )

@@ -36,6 +36,7 @@ import pytest
 import dyncompare
 import dyncompare.engines.base as engine_base
 import dyncompare.io as dio
+import dyncompare.plotting as plotting
 from dyncompare.engines.bsm.engine import BsmEngine
 from dyncompare.engines.mujoco.engine import MujocoMultibodyEngine, MujocoPointMassEngine
 from dyncompare.integrator import PropagationError
@@ -195,15 +196,8 @@ PHYSICAL_CASES = list(_physical_cases())
 ACCEPTED = re.compile(r"expected|accepted|needs|must|>=|<=|(shorter|longer) than \w+ = [0-9]")
 
 
-def _known_message_gaps(name: str, bad: dict):
-    return None  # (none left: the multibody horizon message now gives the numbers)
-
-
 @pytest.mark.parametrize("name, bad, names, values", PHYSICAL_CASES)
-def test_inconsistent_parameters_are_a_clear_value_error(request, tmp_path, name, bad, names, values):
-    gap = _known_message_gaps(name, bad)
-    if gap is not None:
-        request.applymarker(gap)
+def test_inconsistent_parameters_are_a_clear_value_error(tmp_path, name, bad, names, values):
     mod = module(name)
     with pytest.raises(ValueError) as info:
         mod.run(save_json=True, results_dir=tmp_path, **bad)
@@ -218,15 +212,19 @@ def test_inconsistent_parameters_are_a_clear_value_error(request, tmp_path, name
 
 @pytest.mark.parametrize("module_, bad, name", EXISTING_BAD_INPUTS,
                          ids=[f"{m.NAME}-{n}-{i}" for i, (m, _, n) in enumerate(EXISTING_BAD_INPUTS)])
-def test_existing_bad_inputs_name_value_and_range(request, module_, bad, name):
-    """The 33 cases of test_scenarios.py, checked for the value and the accepted range too."""
-    gap = _known_message_gaps(module_.NAME, bad)
-    if gap is not None:
-        request.applymarker(gap)
+def test_existing_bad_input_is_a_clear_value_error_and_writes_nothing(tmp_path, module_, bad, name):
+    """The 33 hand-picked cases of test_scenarios.py (collected here only): ``run`` raises a
+    ``ValueError`` before any work, naming the parameter, its value and the accepted range,
+    and writes nothing."""
+    before = sorted(tmp_path.iterdir())
     with pytest.raises(ValueError) as info:
-        module_.validate_parameters(**bad)
+        module_.run(save_json=True, results_dir=tmp_path, **bad)
     msg = str(info.value)
-    assert name in msg
+    assert repr(name) in msg or name in msg
+    assert sorted(tmp_path.iterdir()) == before
+    with pytest.raises(ValueError) as checked:  # the same message from the validator alone
+        module_.validate_parameters(**bad)
+    assert str(checked.value) == msg
     if not msg.startswith("unknown parameter"):
         assert any(repr(v) in msg or str(v) in msg for v in bad.values()), msg
     assert ACCEPTED.search(msg), msg
@@ -329,7 +327,7 @@ def test_interrupted_run_leaves_previous_results_intact(monkeypatch, tmp_path, f
     elif fault == "last-propagation":
         _fail_on_call(monkeypatch, engine_base, "propagate_fixed_step", n_propagations)
     elif fault == "figure":
-        _fail_on_call(monkeypatch, dio, "figure_svg_bytes", 2)
+        _fail_on_call(monkeypatch, plotting, "figure_svg_bytes", 2)
     elif fault == "temp-write":  # the second temporary file fails to reach the disk
         _fail_on_call(monkeypatch, os, "fsync", 2, exc=OSError, when=lambda fd: _fd_in(fd, tmp_path))
         exc = OSError

@@ -14,6 +14,8 @@ from dyncompare.scenarios import compare_orbit_multibody as mb
 
 NAN = float("nan")
 
+#: bad inputs and the parameter each must name; tested (once) by
+#: test_robustness.py::test_existing_bad_input_is_a_clear_value_error_and_writes_nothing
 BAD_INPUTS = [
     (orbit, {"dt": 0.0}, "dt"),
     (orbit, {"dt": -1.0}, "dt"),
@@ -49,15 +51,6 @@ BAD_INPUTS = [
     (mb, {"eccentricity": 0.999999, "semi_major_axis_m": 7e6, "n_orbits": 1e-12}, "n_orbits"),
     (mb, {"wheel_count": 4}, "wheel_count"),
 ]
-
-
-@pytest.mark.parametrize("module, bad, name", BAD_INPUTS, ids=[f"{m.NAME}-{n}-{i}" for i, (m, _, n) in enumerate(BAD_INPUTS)])
-def test_bad_input_is_a_clear_value_error_and_writes_nothing(tmp_path, module, bad, name):
-    before = sorted(tmp_path.iterdir())
-    with pytest.raises(ValueError) as info:
-        module.run(save_json=True, results_dir=tmp_path, **bad)
-    assert repr(name) in str(info.value) or name in str(info.value)
-    assert sorted(tmp_path.iterdir()) == before
 
 
 def test_every_scenario_module_exposes_the_api():
