@@ -1,8 +1,10 @@
 """The command line: listing, validation before any work, delegation to papermill.
 
 No scenario is propagated here: where a run would start, ``run_notebook`` is replaced by a
-recorder (the notebooks themselves run under nbval). One test starts a real kernel on a
-two-cell notebook to check that papermill uses this environment's interpreter.
+recorder (the notebooks themselves run under nbval), and ``bench`` gets a stand-in for the
+scenario's ``bench``. Two tests start a real kernel on a small notebook: papermill uses this
+environment's interpreter and the kernel is quiet, and a failing notebook prints its
+traceback and one ``error:`` line.
 """
 
 from __future__ import annotations
