@@ -42,6 +42,7 @@ from dyncompare.engines.mujoco.engine import MujocoMultibodyEngine, MujocoPointM
 from dyncompare.integrator import PropagationError
 from dyncompare.jit import JIT_ENABLED
 from dyncompare.orbits import MU_EARTH
+from dyncompare.runner import build_engine
 from dyncompare.scenarios.common import orbit_elements, orbit_period
 from dyncompare.scenarios.registry import SCENARIOS
 from dyncompare.spacecraft import HingedPanel, Hub, Spacecraft
@@ -253,7 +254,7 @@ def test_a_validated_flat_panel_builds_in_mujoco():
     # only exactly: the model clamps I3 to I1 + I2 (engines.mujoco.model._principal)
     mod = module("scenarioCompareOrbitMultibody")
     p = mod.validate_parameters(panel_inertia=[19.0, 2.9601184099117805, 21.960118409911782])  # I3 = I1 + I2 + 1 ulp
-    mod.mujoco_model(True, **p)
+    build_engine(mod.cases(p)["extended"], "mujoco")
 
 
 # ---------------------------------------------------------------------------- 2. interrupted runs
