@@ -37,6 +37,7 @@ import dyncompare
 import dyncompare.engines.base as engine_base
 import dyncompare.io as dio
 import dyncompare.plotting as plotting
+from dyncompare.case import Case, InitialState, TimeGrid, as_gravity
 from dyncompare.engines.bsm.engine import BsmEngine
 from dyncompare.engines.mujoco.engine import MujocoMultibodyEngine, MujocoPointMassEngine
 from dyncompare.integrator import PropagationError
@@ -466,20 +467,21 @@ def test_git_commit_is_the_hash_on_a_tagged_commit(monkeypatch, tmp_path):
 PATHS = [pytest.param(False, id="reference"),
          pytest.param(True, id="compiled", marks=pytest.mark.skipif(not JIT_ENABLED, reason="numba disabled"))]
 
+#: a grid RK4 follows for every case below: the Case checks its own grid (cost, stability),
+#: so the blow-ups are provoked by propagating the engines on another grid
+STABLE_GRID = TimeGrid(1e-3, 10, 1)
 
 
-def stiff_panel_spacecraft() -> Spacecraft:
-    """A hub with one panel whose hinge mode (~150 rad/s) RK4 cannot follow at dt = 0.1 s:
-    the amplitude grows ~10^3 per step until the state overflows."""
-    panel = HingedPanel("panel", 50.0, [30.0, 20.0, 12.0], 1.2, 1.0e6, 0.0, [0.8, 0.0, 0.0],
-                        np.diag([-1.0, -1.0, 1.0]), theta0=0.2)
-    return Spacecraft(Hub(600.0, np.diag([400.0, 380.0, 360.0])), (), [panel])
+def stiff_panel_case() -> Case:
+    """A free-floating hub with one panel whose hinge mode (~150 rad/s) RK4 cannot follow at
+    dt = 0.1 s: the amplitude grows ~10^3 per step until the state overflows."""
+    panel = HingedPanel("panel", 50.0, [30.0, 20.0, 12.0], 1.2, 1.0e6, 0.0, [0.8, 0.0, 0.0], np.diag([-1.0, -1.0, 1.0]))
+    sc = Spacecraft(Hub(600.0, np.diag([400.0, 380.0, 360.0])), (), (panel,))
+    initial = InitialState(np.zeros(3), np.zeros(3), omega_BN_B=np.array([0.01, -0.02, 0.015]), hinge_theta=np.array([0.2]))
+    return Case(sc, initial, STABLE_GRID)
 
 
-ENGINES = {
-    "bsm": lambda sc: BsmEngine(sc, 0.0, np.zeros(3), np.zeros(3), omega0_BN_B=[0.01, -0.02, 0.015]),
-    "mujoco": lambda sc: MujocoMultibodyEngine(sc, 0.0, np.zeros(3), np.zeros(3), [0.01, -0.02, 0.015]),
-}
+ENGINES = {"bsm": BsmEngine, "mujoco": MujocoMultibodyEngine}
 
 
 def _parse(err: PropagationError, engine) -> tuple[int, float, str]:
@@ -495,13 +497,13 @@ def _parse(err: PropagationError, engine) -> tuple[int, float, str]:
 @pytest.mark.parametrize("engine_name", list(ENGINES))
 def test_blow_up_stops_at_its_step_with_a_propagation_error(request, engine_name, compiled):
     h = 0.1  # [s]
-    engine = ENGINES[engine_name](stiff_panel_spacecraft())
+    engine = ENGINES[engine_name](stiff_panel_case())
     with pytest.raises(PropagationError) as info:
-        engine.propagate(h, 1000, 1, compiled=compiled)
+        engine.propagate(TimeGrid(h, 1000, 1), compiled=compiled)
     step, t, _ = _parse(info.value, engine)
     assert 1 < step < 1000 and t == pytest.approx(step * h, rel=1e-12)
     # it stopped at the first bad step: one step fewer is finite everywhere
-    traj = ENGINES[engine_name](stiff_panel_spacecraft()).propagate(h, step - 1, 1, compiled=compiled)
+    traj = ENGINES[engine_name](stiff_panel_case()).propagate(TimeGrid(h, step - 1, 1), compiled=compiled)
     assert np.all(np.isfinite(traj.omega_BN_B)) and np.all(np.isfinite(traj.panel_theta))
     assert np.abs(traj.panel_theta).max() > 1e3  # and it was blowing up
 
@@ -512,15 +514,20 @@ def test_blow_up_is_reported_at_the_same_step_by_both_paths(engine_name):
     steps = []
     for compiled in (False, True):
         with pytest.raises(PropagationError) as info:
-            ENGINES[engine_name](stiff_panel_spacecraft()).propagate(0.1, 1000, 0, compiled=compiled)
-        steps.append(_parse(info.value, ENGINES[engine_name](stiff_panel_spacecraft()))[0])
+            ENGINES[engine_name](stiff_panel_case()).propagate(TimeGrid(0.1, 1000, 0), compiled=compiled)
+        steps.append(_parse(info.value, ENGINES[engine_name](stiff_panel_case()))[0])
     assert steps[0] == steps[1]
 
 
+def point_mass_at_the_centre() -> Case:
+    """A point mass at rest at the attracting centre of the Earth's field."""
+    return Case(Spacecraft(Hub(750.0, np.diag([900.0, 800.0, 600.0]))), InitialState(np.zeros(3), np.zeros(3)),
+                STABLE_GRID, as_gravity(MU_EARTH), translational_only=True)
+
+
 POINT_MASS = {
-    "bsm": lambda: BsmEngine(Spacecraft(Hub(750.0, np.diag([900.0, 800.0, 600.0]))), MU_EARTH, np.zeros(3), np.zeros(3),
-                             translational_only=True),
-    "mujoco": lambda: MujocoPointMassEngine(750.0, [900.0, 800.0, 600.0], MU_EARTH, np.zeros(3), np.zeros(3)),
+    "bsm": lambda: BsmEngine(point_mass_at_the_centre()),
+    "mujoco": lambda: MujocoPointMassEngine(point_mass_at_the_centre()),
 }
 
 
@@ -538,19 +545,20 @@ def test_gravity_singularity_is_a_propagation_error(engine_name, compiled):
     after step 1."""
     engine = POINT_MASS[engine_name]()
     with pytest.raises(PropagationError) as info:
-        engine.propagate(10.0, 5, 1, compiled=compiled)
+        engine.propagate(TimeGrid(10.0, 5, 1), compiled=compiled)
     step, t, component = _parse(info.value, engine)
     assert (step, t) == (1, 10.0)
 
 
 @pytest.mark.parametrize("name", [n for n in SCENARIO_NAMES if "panel_k" in {p.name for p in module(n).PARAMETERS}])
-def test_scenario_blow_up_is_loud_and_writes_nothing(tmp_path, name):
-    """A valid but far too stiff hinge for the step: the run stops with PropagationError,
-    the previous results stay."""
+def test_scenario_too_stiff_for_the_step_is_refused_and_writes_nothing(tmp_path, name):
+    """A hinge far too stiff for the step: the case refuses it before propagating (it used
+    to blow up as a PropagationError, still tested on the engines above), naming ``dt`` and
+    the stability limit; the previous results stay."""
     params = quick_params(name)
     module(name).run(save_json=True, results_dir=tmp_path, **params)
     before = snapshot(tmp_path)
-    with pytest.raises(PropagationError, match=r"(bsm|mujoco): non-finite state at step \d+ \(t = "):
+    with pytest.raises(ValueError, match=r"parameter 'dt' = .* is beyond RK4's stability limit .*: expected dt <= "):
         module(name).run(save_json=True, results_dir=tmp_path, **{**params, "panel_k": 1e9, "panel_c": 0.0})
     assert snapshot(tmp_path) == before
 
