@@ -329,6 +329,28 @@ def test_a_value_error_from_building_the_cases_is_one_error_line(capsys, monkeyp
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize(
+    "scenario, assignments, named",
+    [
+        ("scenarioCompareOrbit", ["n_orbits=1e9"], "'n_orbits'"),  # ~1e11 samples: the memory budget
+        ("scenarioCompareOrbit", ["dt=1e-9", "record_dt=1e-9"], "'record_dt'"),
+        ("scenarioCompareRwPanels", ["panel_k=1e12"], "stability limit"),  # hinge mode far beyond RK4 at dt
+    ],
+)
+def test_run_refuses_what_the_cases_refuse_before_any_kernel(capsys, recorded_runs, tmp_path, scenario, assignments,
+                                                             named):
+    """Valid parameters whose cases are refused when built (cost, memory, RK4 stability):
+    the CLI builds them before starting a notebook, so it is one line, exit 2, nothing run."""
+    argv = ["run", scenario, "--results-dir", str(tmp_path / "out")]
+    for a in assignments:
+        argv += ["-p", a]
+    status, out, err = run_cli(capsys, *argv)
+    assert status == cli.EXIT_USAGE and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and named in lines[0], err
+    assert recorded_runs == [] and list(tmp_path.iterdir()) == []
+
+
 # ---------------------------------------------------------------- a real kernel
 
 #: what jupyter's kernel printed on every run before its sockets were encrypted

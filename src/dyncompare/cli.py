@@ -140,9 +140,10 @@ def validated_parameters(info, assignments: Sequence[str], results_dir: str | No
     """The parameters to inject into the notebook, checked by the scenario module.
 
     This is the notebook-independent pre-validation of ``run`` and ``run-all``: the scenario
-    module's ``validate_parameters`` (which builds and checks whatever it needs) runs in this
-    process, before any kernel starts, and any ``ValueError``/``TypeError`` it raises is one
-    ``error:`` line with exit status 2 (:func:`_checked`).
+    module's ``validate_parameters``, then its ``cases(params)`` where it has one (each
+    :class:`~dyncompare.case.Case` checks its cost, memory and RK4 stability when built),
+    run in this process before any kernel starts; any ``ValueError``/``TypeError`` raised
+    inside is one ``error:`` line with exit status 2 (:func:`_checked`).
 
     Only the names the user gave are returned (the notebook keeps its own defaults for the
     rest); values are the ones ``validate_parameters`` coerced, when it returns a mapping.
@@ -160,6 +161,9 @@ def validated_parameters(info, assignments: Sequence[str], results_dir: str | No
     if validate is None:
         raise CliError(f"module {module.__name__} does not define validate_parameters")
     checked = _checked(validate, **params)
+    build_cases = getattr(module, "cases", None)
+    if build_cases is not None and isinstance(checked, dict):
+        _checked(build_cases, checked)  # the cases' own checks: cost, memory, RK4 stability
     if isinstance(checked, dict):
         params = {name: checked.get(name, value) for name, value in params.items()}
     return params
