@@ -1,4 +1,4 @@
-"""Command line: ``dyncompare list | run | run-all | machine | bench | bench-basilisk``.
+"""Command line: ``dyncompare list | run | run-all | compare | machine | bench | bench-basilisk``.
 
 Every command iterates :data:`dyncompare.scenarios.registry.SCENARIOS`; each scenario module
 exposes ``PARAMETERS`` (a list of :class:`~dyncompare.scenarios.parameters.Param`) and
@@ -343,6 +343,24 @@ def cmd_machine(args) -> int:
     return 0
 
 
+def cmd_compare(args) -> int:
+    """``dyncompare compare CASE.toml``: a user's own case on its engines (:mod:`dyncompare.compare`)."""
+    from .compare import compare_file
+    from .user_case import load_case
+
+    results_dir = _absolute_results_dir(args.results_dir) if args.results_dir else None
+    try:
+        load_case(args.case_file)  # every key checked before anything runs
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    summary, files = compare_file(args.case_file, results_dir)
+    for pair, d in summary["comparisons"].items():
+        print(f"{pair}: " + ", ".join(f"{k} {v:.3g}" for k, v in d.items()))
+    print(f"wrote {len(files)} files into {files[0].parent if files else results_dir}", file=sys.stderr)
+    return 0
+
+
 # ---------------------------------------------------------------- parser
 
 
@@ -378,6 +396,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"folder of the executed notebooks (default {GENERATED_DIR})")
     p.add_argument("--only", nargs="+", metavar="SCENARIO", help="run only these scenarios")
     p.set_defaults(func=cmd_run_all)
+
+    p = sub.add_parser("compare", help="run your own case (a TOML file) on both engines; write JSON, SVG and .npz")
+    p.add_argument("case_file", help="the case file (see examples/my_case.toml)")
+    p.add_argument("--results-dir", default=None, help="where the files go (default: the repository's results/)")
+    p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("machine", help="write the machine description JSON (CPU, cores, versions)")
     p.add_argument("--output", default=str(RESULTS_DIR / "machine.json"), metavar="PATH", help="'-' for stdout")

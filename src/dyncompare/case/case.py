@@ -115,6 +115,9 @@ class Case:
                 raise ValueError(f"{name} = {value!r} is invalid: expected {n} finite numbers (one per "
                                  f"{'wheel' if name == 'wheel_speeds' else 'panel'})")
             fixed[name] = a
+        if self.gravity is not None and not np.any(fixed["r_CN_N"]):
+            raise ValueError("r_CN_N = [0, 0, 0] is invalid with gravity: the system CoM must be away from the "
+                             "gravitating origin [m]")
         object.__setattr__(self, "initial", InitialState(**fixed))
         inp = self.inputs
         if inp.wheel_torque.size != n_w or inp.hinge_torque.size != n_p or inp.wheel_torque_max.shape != (n_w,):

@@ -135,11 +135,28 @@ def rk4_step_limit(lam: complex) -> float:
     return lo
 
 
+def periapsis_rate(mu: float, r_N, v_N) -> float:
+    """Angular rate ``v_p / r_p`` of the orbit through ``(r_N, v_N)`` at its periapsis
+    [rad/s]: the fastest rotation of the orbital motion (``sqrt(mu (1 + e) / r_p^3)``)."""
+    r = np.asarray(r_N, float)
+    v = np.asarray(v_N, float)
+    h = np.cross(r, v)
+    e = np.linalg.norm(np.cross(v, h) / mu - r / np.linalg.norm(r))
+    r_p = float(h @ h) / (mu * (1.0 + e))
+    if r_p <= 0.0:  # rectilinear: the fall passes through the centre
+        return math.inf
+    return math.sqrt(mu * (1.0 + e) / r_p**3)
+
+
 def modes(case) -> list[Mode]:
     """Eigenmodes of the hinge springs and dampers, linearized at the initial configuration
     with the system's full mass matrix (MuJoCo's ``mj_fullM`` of the same description),
-    and the hub's rotation at its initial rate (the attitude kinematics, ``lambda = i |omega|``)."""
+    the hub's rotation at its initial rate (the attitude kinematics, ``lambda = i |omega|``)
+    and, in a gravity field, the orbit's rotation at periapsis (:func:`periapsis_rate`)."""
     out = []
+    if case.mu > 0:
+        rate = periapsis_rate(case.mu, case.initial.r_CN_N, case.initial.v_CN_N)
+        out.append(Mode("orbit at periapsis", complex(0.0, rate), rk4_step_limit(complex(0.0, rate))))
     w = float(np.linalg.norm(case.initial.omega_BN_B))
     if w > 0 and not case.translational_only:
         out.append(Mode("hub rotation", complex(0.0, w), rk4_step_limit(complex(0.0, w))))

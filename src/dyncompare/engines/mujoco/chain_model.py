@@ -20,7 +20,7 @@ import mujoco
 
 from ...spacecraft import Hub
 from ...spacecraft.chain import HingedChain
-from .model import HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, set_body_inertia
+from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, set_body_inertia
 
 
 def chain_body_name(chain_name: str, i: int) -> str:
