@@ -1,4 +1,4 @@
-"""The runtime protocol of scenarios.md, used by every scenario and the benchmarks.
+"""The runtime protocol (:ref:`conventions <conventions-runtime>`), used by every scenario and the benchmarks.
 
 For each case the models are built first (setup, not timed); then one discarded warm-up
 run per engine, then ``trials`` measured runs interleaved (B, M, B, M, ...) so that drift

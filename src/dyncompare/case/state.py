@@ -37,7 +37,7 @@ class InitialState:
 
 
 def hub_origin_state(r_CN_N, v_CN_N, sigma_BN, omega_BN_B, c_B, c_prime_B) -> tuple[np.ndarray, np.ndarray]:
-    """Hub-origin position [m] and velocity [m/s] of a system-CoM state (physics.md section 1):
+    """Hub-origin position [m] and velocity [m/s] of a system-CoM state (:ref:`equations <equations-bsm-initial>`):
 
     ``r_BN_N = r_CN_N - [NB] c``, ``v_BN_N = v_CN_N - [NB] (c' + omega x c)``,
 

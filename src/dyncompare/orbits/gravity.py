@@ -1,4 +1,4 @@
-"""Point-mass gravity, formed exactly as Basilisk forms it (physics.md section 5)."""
+"""Point-mass gravity, formed exactly as Basilisk forms it (:ref:`equations <equations-bsm-gravity>`)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Classical orbit elements, Kepler's equation and the analytic two-body truth.
 
-Element-to-state follows Basilisk's Python form (physics.md appendix): perifocal radius
+Element-to-state follows Basilisk's Python form (:ref:`conventions <conventions-orbit>`): perifocal radius
 ``r = p / (1 + e cos f)`` rotated to the inertial frame by the 3-1-3 sequence
 (RAAN, inclination, argument of periapsis). Angles are radians unless a name says deg.
 """

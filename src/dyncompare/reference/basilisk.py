@@ -37,7 +37,7 @@ results, ``runtime_s`` still measured around ``ExecuteSimulation`` inside it. Se
 :func:`mjscene_in_process`; ``DYNCOMPARE_BASILISK_ISOLATE=1`` forces the subprocess.
 
 Units are SI throughout (m, m/s, kg, kg m^2, rad, rad/s, N m, s). Initial attitude is
-the identity (``sigma_BN = 0``), as in every scenario. See ``physics.md`` sections 1-8 for
+the identity (``sigma_BN = 0``), as in every scenario. See the :doc:`equations </book/equations>` for
 what Basilisk does with these inputs.
 """
 
@@ -150,7 +150,7 @@ __all__ = [
 
 #: Installed Basilisk version.
 BASILISK_VERSION: str = str(getattr(_bsk, "__version__", "unknown"))
-#: The version the reference figures of scenarios.md were measured with.
+#: The version the reference figures of Basilisk's documentation were measured with.
 EXPECTED_BASILISK_VERSION = "2.12.1"
 
 _TASK = "dynTask"
@@ -563,7 +563,7 @@ def _mjcf(spec, model) -> str:
 
 def mjcf_from_spacecraft(sc: Spacecraft) -> str:
     """The MJCF of ``sc`` for ``MJScene``: our MuJoCo engine's own spec
-    (:func:`~dyncompare.engines.mujoco.model.multibody_spec`, physics.md section 7.1)
+    (:func:`~dyncompare.engines.mujoco.model.multibody_spec`, :ref:`MuJoCo model <equations-mujoco-model>`)
     written by :func:`~dyncompare.engines.mujoco.model.spec_to_xml`.
 
     The text compiles to a model bit-identical to
@@ -587,7 +587,7 @@ def mjcf_point_mass(mass: float, inertia_diag) -> str:
 
 def mjscene_initial_hub_state(case: Case):
     """Hub-origin state of the MuJoCo free joint for the case's system-CoM state
-    (physics.md section 7.8), by :func:`dyncompare.case.hub_origin_state`.
+    (:ref:`free joint <equations-mujoco-free-joint>`), by :func:`dyncompare.case.hub_origin_state`.
 
     ``c`` is the system CoM from the hub origin with the MuJoCo masses (wheels included)
     at the initial deflections; ``c'`` its hub-frame rate from the initial hinge rates.

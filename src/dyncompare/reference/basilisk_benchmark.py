@@ -4,7 +4,7 @@ Every timed case of every registered scenario (``TIMED`` of the scenario module:
 cases of its runtime table), at the given parameters: our BSM, Basilisk ``spacecraft``,
 our MuJoCo engine, Basilisk ``MJScene``, all built from the one case by the runner, on RK4
 with the same step and horizon, recorders off, setup excluded, one warm-up, interleaved
-trials, median (the runtime protocol of scenarios.md). Written to
+trials, median (the :ref:`runtime protocol <conventions-runtime>`). Written to
 ``results/basilisk_runtime.csv`` with the machine description beside it.
 """
 

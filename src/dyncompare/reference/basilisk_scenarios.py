@@ -1,10 +1,10 @@
-"""Reproduce the [Basilisk] reference figures of scenarios.md with Basilisk's own engines.
+"""Reproduce the [Basilisk] reference figures of Basilisk's scenario documentation with Basilisk's own engines.
 
 Each registered scenario's cases (its ``cases``, the very cases our engines run) are run
 on Basilisk's ``spacecraft`` and ``MJScene`` through the runner, and summarized by the
 scenario's own ``summarize``: the same metrics, computed the same way, on Basilisk's
 trajectories. Run ``python -m dyncompare.reference.basilisk_scenarios`` for a table of
-measured values next to the figures of scenarios.md.
+measured values next to the documented figures.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ __all__ = ["BASILISK_REFERENCE_FIGURES", "BASILISK_ENGINE", "basilisk_summary", 
 #: our engine -> the Basilisk engine of the same formulation
 BASILISK_ENGINE = {"bsm": "basilisk_bsm", "mujoco": "basilisk_mjscene"}
 
-#: The [Basilisk] figures of scenarios.md (bsk 2.12.1, 2-core machine; runtimes in s).
+#: The figures Basilisk's scenario documentation states (bsk 2.12.1, 2-core machine; runtimes in s).
 BASILISK_REFERENCE_FIGURES = {
     "scenarioCompareOrbit": {
         "n_samples": 195,
@@ -90,7 +90,7 @@ def scenario_orbit_multibody(regime: str, **overrides: Any) -> dict[str, Any]:
 
 
 def main() -> None:  # pragma: no cover - a report script
-    """Print measured values next to the [Basilisk] figures of scenarios.md."""
+    """Print measured values next to the figures Basilisk's documentation states."""
     print(f"Basilisk {bsk_ref.BASILISK_VERSION} (reference figures: {bsk_ref.EXPECTED_BASILISK_VERSION})")
     ref = BASILISK_REFERENCE_FIGURES["scenarioCompareOrbit"]
     got = scenario_orbit()

@@ -137,7 +137,7 @@ MUJOCO_WHEEL_SPEED_TOL_RADPS = 1e-6
 MUJOCO_FREE_ATTITUDE_TOL_RAD = 1e-12
 
 #: MuJoCo hub-attitude round-off floor in orbit at the scenario defaults:
-#: ``floor(t) = K t**1.5`` [rad], K in rad/s^1.5. physics.md section 9 item 14: MuJoCo's
+#: ``floor(t) = K t**1.5`` [rad], K in rad/s^1.5. :ref:`detail <detail-mujoco-roundoff>`: MuJoCo's
 #: bias force at orbital speed carries round-off of order eps m |v|^2, noise in the
 #: angular acceleration that decorrelates under any 1-ulp change of the inputs;
 #: integrated twice, white noise grows as t**1.5. Any two faithful MuJoCo implementations
@@ -173,7 +173,7 @@ MUJOCO_FLOOR_FACTOR = 10.0
 #: above MUJOCO_COM_TOL_M, and round-off: with one component of omega0 moved by 1 or 8
 #: ulp, MJScene moves from itself by 1.6e-7..1.58e-6 m over the orbit and our MuJoCo
 #: engine from itself by 2.1e-7..1.62e-6 m (ours vs the perturbed MJScenes:
-#: 2.1e-7..1.77e-6 m); scenarios.md quotes a 0.42..2.7e-6 m spread of MJScene vs Kepler
+#: 2.1e-7..1.77e-6 m); Basilisk's documentation quotes a 0.42..2.7e-6 m spread of MJScene vs Kepler
 #: under 1e-15 rad/s changes. Compact: 5.8e-8 m over the orbit; our BSM vs Basilisk's:
 #: 5.9e-8 m (extended), 9.6e-9 m (compact). K is ~2.5x the largest measured.
 MUJOCO_ORBIT_COM_FLOOR_K = 2.0e-15
@@ -665,7 +665,7 @@ def random_parameter_set(rng: np.random.Generator) -> dict[str, dict[str, Any]]:
 
 
 def reference_figure(result: CaseResult, key: str) -> float | None:
-    """The [Basilisk] figure of scenarios.md for ``key`` (``cross_engine_*`` names), if
+    """The figure Basilisk's documentation states for ``key`` (``cross_engine_*`` names), if
     the case is a scenario default at its default horizon; else None."""
     from .basilisk_scenarios import BASILISK_REFERENCE_FIGURES
 
@@ -717,9 +717,9 @@ _CROSS = (
 def cross_engine_rows(results: list[CaseResult]) -> tuple[list[str], list[list[Any]]]:
     """``(header, rows)`` of the side-by-side cross-engine table: per case and quantity,
     the maximum BSM-vs-MuJoCo difference of OUR engines next to Basilisk's BSM-vs-MJScene,
-    their ratio, and the [Basilisk] figure of scenarios.md where the case is a default."""
+    their ratio, and the figure Basilisk's documentation states where the case is a default."""
     header = ["case", "tf [s]", "quantity", "ours: BSM vs MuJoCo", "Basilisk: BSM vs MJScene", "ours / Basilisk",
-              "scenarios.md [Basilisk]"]
+              "Basilisk documentation"]
     rows = []
     for res in results:
         m = res.metrics()

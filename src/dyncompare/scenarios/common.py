@@ -39,7 +39,7 @@ def orbit_elements(params: dict[str, Any] | None = None) -> ClassicalElements:
 
 
 def initial_orbit_state(mu: float = MU_EARTH, oe0: ClassicalElements | None = None):
-    """Initial system-CoM position [m] and velocity [m/s] (default orbit of scenarios.md)."""
+    """Initial system-CoM position [m] and velocity [m/s] (the default orbit, :ref:`conventions <conventions-constants>`)."""
     return elements_to_rv(mu, DEFAULT_ORBIT if oe0 is None else oe0)
 
 

@@ -64,7 +64,7 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
 
 
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
-    """The JSON metrics of scenarios.md and the final states."""
+    """The JSON metrics of the scenario contract and the final states."""
     bsm, mj = trajectories["main"]["bsm"], trajectories["main"]["mujoco"]
     truth = kepler_truth(p["mu"], orbit_elements(p), bsm.t_s)
     requested, tf = horizon(p)

@@ -125,7 +125,7 @@ def _as_float(value: Any) -> float | None:
 
 
 def common_parameters(dt: float, record_dt: float) -> list[Param]:
-    """The parameters every scenario notebook has (scenarios.md), with its dt defaults."""
+    """The parameters every scenario notebook has (:ref:`conventions <conventions-parameters>`), with its dt defaults."""
     return [
         Param("results_dir", "results", kind="path", doc="where JSON, CSV and SVG files go"),
         Param("save_timing", False, kind="bool", doc="also run the runtime protocol and write the runtime CSV"),

@@ -16,7 +16,7 @@ from .parameters import Param
 WHEEL_NAMES = ("rw_x", "rw_y", "rw_z")
 PANEL_NAMES = ("panel_px", "panel_mx")  # order: +x panel, -x panel
 
-#: parameters of the spacecraft itself (scenarios.md, scenarioCompareOrbitMultibody)
+#: parameters of the spacecraft itself (scenarioCompareOrbitMultibody; :ref:`model matching <conventions-model-matching>`)
 SPACECRAFT_PARAMETERS: list[Param] = [
     Param("hub_mass", 600.0, "kg", "hub mass", low=0.0, low_open=True),
     Param("hub_core_inertia", [400.0, 380.0, 360.0], "kg m^2", "bare hub principal inertia (wheels not folded in)",

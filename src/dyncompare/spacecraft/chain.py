@@ -1,11 +1,11 @@
 """Frozen description of a hinged chain: N rigid segments in series on one root hinge.
 
-Geometry (series.md, scenarioCompareFlexPanels): the root hinge is at ``r_HB_B`` with the
+Geometry (scenarioCompareFlexPanels): the root hinge is at ``r_HB_B`` with the
 hinge frame ``H`` given by ``dcm_HB`` (its 2-axis is the hinge axis of every joint). Joint
 ``i`` carries the angle ``theta_i`` of segment ``i`` RELATIVE to its parent (segment
 ``i - 1``, or the hub for ``i = 0``), about the common axis ``y_hat`` (row 1 of
 ``dcm_HB``). The segment frame is ``[S_i B] = M2(phi_i) [HB]`` with the absolute angle
-``phi_i = theta_0 + ... + theta_i`` and ``M2`` the 2-axis rotation of physics.md section 4.
+``phi_i = theta_0 + ... + theta_i`` and ``M2`` the 2-axis rotation of the :ref:`panel equations <equations-bsm-panels>`.
 Segment ``i`` has its CoM at ``h_i - d s1_i`` and the next hinge at ``h_{i+1} = h_i - 2 d
 s1_i`` (``s1_i`` = row 0 of ``[S_i B]``), so with ``dcm_HB = I`` the chain extends toward
 ``-x`` and a positive angle swings it toward ``+z``. Every joint has a torsional spring
@@ -139,7 +139,7 @@ class HingedChain:
         theta_dot0=None,
     ) -> "HingedChain":
         """An array of mass ``array_mass`` [kg] and length ``array_length`` [m] cut into
-        ``n_segments`` equal segments (series.md, scenarioCompareFlexPanels).
+        ``n_segments`` equal segments (scenarioCompareFlexPanels).
 
         Segment mass ``M / N``, half-length ``d = L / (2 N)``, transverse inertia
         ``I_bar = m (2 d)^2 / 12`` (a slender rod about its centre), axial inertia
@@ -202,5 +202,5 @@ class HingedChain:
 
     def natural_period(self) -> float:
         """``T_n = 2 pi sqrt((I_bar + m d^2) / k)`` of one segment on one joint [s]
-        (series.md's step rule ``dt(N) = min(0.01, T_n / 200)``)."""
+        (the FlexPanels step rule ``dt(N) = min(0.01, T_n / 200)``)."""
         return 2.0 * math.pi * math.sqrt((self.inertia_S[1] + self.mass * self.d**2) / self.k)

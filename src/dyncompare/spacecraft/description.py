@@ -185,7 +185,7 @@ class HingedPanel:
 
 
 def panel_dcm_SB(theta: float, dcm_HB: np.ndarray) -> np.ndarray:
-    """``[SB] = M2(theta) [HB]`` with ``M2`` the 2-axis rotation of physics.md section 4."""
+    """``[SB] = M2(theta) [HB]`` with ``M2`` the 2-axis rotation of the :ref:`panel equations <equations-bsm-panels>`."""
     ct, st = math.cos(theta), math.sin(theta)
     M2 = np.array([[ct, 0.0, -st], [0.0, 1.0, 0.0], [st, 0.0, ct]])
     return M2 @ dcm_HB
