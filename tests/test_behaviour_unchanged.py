@@ -3,7 +3,8 @@
 ``tests/data/baseline/`` holds the JSON summaries written by the scenarios at their
 defaults before the library was rebuilt around :class:`~dyncompare.case.Case`. Every
 number must be identical; the only allowed differences are named here, each with the
-commit that introduced it and why.
+commit that introduced it and why, and so are the parameters a scenario is run with when
+its defaults changed on purpose (``BASELINE_OVERRIDES``).
 """
 
 from __future__ import annotations
@@ -28,6 +29,26 @@ NAMED_CHANGES = {
     ("scenarioCompareRwPanels", "/near_massless_wheels/panel_angle_error_max_rad"): (
         "new key: the same for the near-massless-wheel diagnostic"
     ),
+    ("scenarioCompareRwPanels", "/parameters/panel_layout"): (
+        "new parameter (issue 13): the layout of the panels; the baseline's geometry is 'outboard', passed here"
+    ),
+    ("scenarioCompareOrbitMultibody", "/parameters/panel_layout"): (
+        "new parameter (issue 13): the layout of the panels, default 'outboard', the baseline's geometry"
+    ),
+}
+#: scenario -> parameters passed so that the run reproduces the baseline's model, each a
+#: NAMED change of that scenario's defaults
+BASELINE_OVERRIDES = {
+    # issue 13 (series.md, "Conventions that differ"): the default panel_layout of RwPanels
+    # moved from 'outboard' (the baseline's) to 'toward_minus_x', the geometry of Basilisk's
+    # script of the same name, so that its JSON at the defaults stands beside Basilisk's
+    # figures; the JSON at the defaults changes with it (hub rate, hinge angles, every
+    # cross-engine difference). With 'outboard' passed, the baseline is reproduced bit for bit.
+    "scenarioCompareRwPanels": {"panel_layout": "outboard"},
+}
+#: scenarios that joined the registry after the baseline was saved (nothing to compare with)
+WITHOUT_BASELINE = {
+    "scenarioCompareFlexPanels": "added by issue 13, after the Case redesign",
 }
 IGNORED = {"provenance", "results_dir"}  # the run's environment and output folder
 
@@ -54,11 +75,16 @@ def test_differences_finds_a_changed_number():
     assert differences({"a": 1}, {"a": 1, "b": 2}) == ["/b"]
 
 
-@pytest.mark.parametrize("name", sorted(SCENARIOS))
+def test_every_scenario_has_a_baseline_or_a_reason():
+    missing = {n for n in SCENARIOS if not (BASELINE / f"{n}.json").exists()}
+    assert missing == set(WITHOUT_BASELINE) & set(SCENARIOS), f"no baseline and no reason for {sorted(missing)}"
+
+
+@pytest.mark.parametrize("name", sorted(n for n in SCENARIOS if n not in WITHOUT_BASELINE))
 def test_json_at_defaults_is_unchanged(name, tmp_path):
     baseline = BASELINE / f"{name}.json"
     assert baseline.exists(), f"no baseline saved for {name}"
-    SCENARIOS[name].load().run(save_json=True, results_dir=tmp_path)
+    SCENARIOS[name].load().run(save_json=True, results_dir=tmp_path, **BASELINE_OVERRIDES.get(name, {}))
     new = json.loads((tmp_path / f"{name}.json").read_text())
     changed = [p for p in differences(json.loads(baseline.read_text()), new) if (name, p) not in NAMED_CHANGES]
     assert not changed, f"{name}: values differ from the saved baseline at {changed[:20]}"

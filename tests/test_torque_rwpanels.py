@@ -252,7 +252,10 @@ def test_torque_run_writes_the_contract_files(tmp_path):
 
 @pytest.fixture(scope="module")
 def rw_short():
-    return rw.run(tf=10.0)
+    # the round-off levels below were measured with the panels outboard (the layout before
+    # panel_layout existed); toward -x, the default since, scenarioCompareRwPanels.check holds
+    # the measured levels of both
+    return rw.run(tf=10.0, panel_layout="outboard")
 
 
 def rw_case(**params):

@@ -5,6 +5,10 @@ reaction wheels, two spring-damper panels), at the origin with zero CoM velocity
 gravity. Without orbital speed the two formulations must agree to round-off; what remains
 at the defaults is the one deliberate model difference, the 3e-6 kg the MuJoCo wheel bodies
 carry and the BSM's balanced wheels do not (checked by a run with near-massless wheels).
+
+Both panels extend toward -x from their hinges by default (``panel_layout =
+"toward_minus_x"``), as in Basilisk's script of the same name; ``"outboard"`` is the
+layout this scenario had before (and scenarioCompareOrbitMultibody keeps).
 """
 
 from __future__ import annotations
@@ -18,18 +22,33 @@ from ..case import Case, TimeGrid
 from . import common
 from .common import final_state_block, require, require_true
 from .parameters import Param, common_parameters, validate
-from .spacecraft_models import SPACECRAFT_PARAMETERS, build_spacecraft, check_spacecraft_parameters, initial_state, inputs
+from .spacecraft_models import build_spacecraft, check_spacecraft_parameters, initial_state, inputs, spacecraft_parameters
 
 NAME = "scenarioCompareRwPanels"
 #: wheel-body mass [kg] of the diagnostic run that removes the wheel-mass model difference
 NEAR_MASSLESS_WHEEL_KG = 1.0e-12
 TIMED = {"main": lambda p: f"Free floating ({p['tf']:g} s, dt={p['dt']:g} s)"}
 TIMING_HEADER = "Case"
+#: near-massless wheels: attitude bound in units of eps per layout. Toward -x the system CoM
+#: sits 0.17 m off B, the panels shake the hub harder, and the RK4 truncation errors of the
+#: two attitude parameterizations (MRP, quaternion) differ by more than round-off: measured
+#: 9.9e-13, 6.9e-14, 1.5e-14 rad over 30 s at dt = 0.02, 0.01, 0.005 s (dt^4), 1.0e-12 rad
+#: over the default 120 s (outboard: 5e-15 rad)
+NEAR_MASSLESS_ATTITUDE_UNITS = {"toward_minus_x": 2e4, "outboard": 5e3}
+#: measured cross-engine maxima at the defaults, per layout, as bounds (about 10x the level;
+#: toward -x: attitude 1.2e-10 rad, rate and wheel speed 1.2e-10 rad/s, hinge 3.2e-10 rad,
+#: the wheel-mass model difference acting through the 0.17 m CoM offset)
+DEFAULT_BOUNDS = {
+    "toward_minus_x": {"attitude_max_rad": 1e-9, "rate_max_radps": 1e-9, "wheel_speed_max_radps": 1e-9,
+                       "panel_theta_max_rad": 5e-9},
+    "outboard": {"attitude_max_rad": 1e-10, "rate_max_radps": 5e-12, "wheel_speed_max_radps": 5e-12,
+                 "panel_theta_max_rad": 5e-9},
+}
 
 PARAMETERS: list[Param] = (
     common_parameters(dt=0.02, record_dt=0.5)
     + [Param("tf", 120.0, "s", "horizon, a whole multiple of record_dt", low=0.0, low_open=True)]
-    + SPACECRAFT_PARAMETERS
+    + spacecraft_parameters(panel_layout="toward_minus_x")  # Basilisk's script: both panels toward -x
 )
 
 
@@ -116,11 +135,13 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     """The physics checks (``CheckFailed`` naming the check, the value and the bound): with
     near-massless MuJoCo wheels the engines agree to round-off (bounds in units of the
     machine epsilon, grown with the horizon and dt^4); at the given wheel mass the hinge
-    difference is the wheel-mass model difference; at the defaults the measured agreement."""
+    difference is the wheel-mass model difference; at the defaults (either ``panel_layout``)
+    the measured agreement."""
     eps = np.finfo(float).eps
     growth = max(1.0, (p["tf"] / 120.0) ** 2) * max(1.0, (p["dt"] / 0.02) ** 4)
     nm = summary["near_massless_wheels"]
-    for key, units in (("attitude_max_rad", 5e3), ("rate_max_radps", 1e2), ("wheel_speed_max_radps", 1e4),
+    for key, units in (("attitude_max_rad", NEAR_MASSLESS_ATTITUDE_UNITS[p["panel_layout"]]), ("rate_max_radps", 1e2),
+                       ("wheel_speed_max_radps", 1e4),
                        ("panel_theta_max_rad", 1e2)):
         require(f"near-massless wheels: cross-engine {key}", nm[f"cross_engine_{key}"], units * eps * growth)
     model_bound = 3.0 * summary["wheel_mass_fraction"] * summary["panel_theta_amplitude_rad"]
@@ -130,10 +151,10 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
         require("hinge difference above 1e3 x its near-massless value [rad]", summary["cross_engine_panel_theta_max_rad"],
                 np.inf, above=1e3 * nm["cross_engine_panel_theta_max_rad"])
     defaults = validate_parameters()
-    if all(p[k] == defaults[k] for k in defaults if k not in ("results_dir", "save_timing", "timing_trials")):
-        for key, bound in (("attitude_max_rad", 1e-10), ("rate_max_radps", 5e-12), ("wheel_speed_max_radps", 5e-12),
-                           ("panel_theta_max_rad", 5e-9)):
-            require(f"defaults: cross-engine {key}", summary[f"cross_engine_{key}"], bound)
+    if all(p[k] == defaults[k] for k in defaults if k not in ("results_dir", "save_timing", "timing_trials",
+                                                               "panel_layout")):
+        for key, bound in DEFAULT_BOUNDS[p["panel_layout"]].items():
+            require(f"defaults ({p['panel_layout']}): cross-engine {key}", summary[f"cross_engine_{key}"], bound)
     n = int(round(p["tf"] / p["record_dt"])) + 1
     require_true("sample count", summary["n_samples"] == n, f"{summary['n_samples']} samples, expected {n}")
 

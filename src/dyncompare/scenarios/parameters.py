@@ -34,6 +34,8 @@ class Param:
         Bounds; ``low_open``/``high_open`` make them strict.
     length : int or None
         Required list length.
+    choices : tuple of str or None
+        The accepted values of a ``"str"`` parameter (None: any string).
     """
 
     name: str
@@ -46,12 +48,15 @@ class Param:
     low_open: bool = False
     high_open: bool = False
     length: int | None = None
+    choices: tuple[str, ...] | None = None
 
     def range_text(self) -> str:
         if self.kind == "list":
             return f"a list of {self.length} finite numbers" + self._bounds_text(" each")
         if self.kind == "bool":
             return "True or False"
+        if self.kind == "str" and self.choices is not None:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
         if self.kind in ("str", "path"):
             return "a string"
         return ("a finite integer" if self.kind == "int" else "a finite number") + self._bounds_text("")
@@ -84,6 +89,10 @@ class Param:
         if self.kind in ("str", "path"):
             if value is None and self.kind == "path":
                 return None
+            if self.kind == "str" and self.choices is not None:
+                if isinstance(value, str) and value in self.choices:
+                    return value
+                raise bad
             if isinstance(value, str) or hasattr(value, "__fspath__"):
                 return str(value)
             raise bad

@@ -15,6 +15,18 @@ from .parameters import Param
 
 WHEEL_NAMES = ("rw_x", "rw_y", "rw_z")
 PANEL_NAMES = ("panel_px", "panel_mx")  # order: +x panel, -x panel
+#: where panels and chains extend from their root hinges (series.md, "Conventions that differ"):
+#: ``toward_minus_x`` both toward -x (the +x one folds back across the hub), as Basilisk's
+#: RwPanels, FlexPanels and Pareto scripts build them; ``outboard`` each away from the hub, as
+#: Basilisk's OrbitMultibody does
+PANEL_LAYOUTS = ("toward_minus_x", "outboard")
+
+
+def panel_layout_parameter(default: str) -> Param:
+    """The ``panel_layout`` parameter with the default of the scenario's Basilisk script."""
+    return Param("panel_layout", default, "", "where panels and chains extend: 'toward_minus_x' (both toward -x) "
+                 "or 'outboard' (each away from the hub)", kind="str", choices=PANEL_LAYOUTS)
+
 
 #: parameters of the spacecraft itself (scenarioCompareOrbitMultibody; :ref:`model matching <conventions-model-matching>`)
 SPACECRAFT_PARAMETERS: list[Param] = [
@@ -34,7 +46,15 @@ SPACECRAFT_PARAMETERS: list[Param] = [
     Param("panel_hinge_x", 0.8, "m", "hinges at (+x_h, 0, 0) and (-x_h, 0, 0)", low=0.0),
     Param("panel_theta0_deg", 12.0, "deg", "initial deflection of both panels", low=-90.0, high=90.0),
     Param("omega0_B", [0.010, -0.020, 0.015], "rad/s", "initial hub rate (attitude identity)", kind="list", length=3),
+    panel_layout_parameter("outboard"),  # scenarioCompareOrbitMultibody's; see spacecraft_parameters
 ]
+
+
+def spacecraft_parameters(panel_layout: str) -> list[Param]:
+    """:data:`SPACECRAFT_PARAMETERS` with the default ``panel_layout`` of a scenario
+    (``"outboard"`` in OrbitMultibody, ``"toward_minus_x"`` in RwPanels: each reproduces
+    Basilisk's script of the same name)."""
+    return [panel_layout_parameter(panel_layout) if q.name == "panel_layout" else q for q in SPACECRAFT_PARAMETERS]
 
 
 def check_spacecraft_parameters(p: dict[str, Any]) -> None:
@@ -48,10 +68,18 @@ def check_spacecraft_parameters(p: dict[str, Any]) -> None:
         )
 
 
-def panel_root_dcm(hinge_x: float) -> np.ndarray:
-    """``dcm_HB`` of the panel hinged at ``(hinge_x, 0, 0)``: diag(-1, -1, 1) on the +x side
-    (the panel extends toward +x), identity on the -x side; both hang outboard. The sign
-    of zero counts (``-0.0`` is the -x side)."""
+def panel_root_dcm(hinge_x: float, layout: str = "outboard") -> np.ndarray:
+    """``dcm_HB`` of the panel (or chain) hinged at ``(hinge_x, 0, 0)``.
+
+    ``layout = "outboard"``: diag(-1, -1, 1) on the +x side (the panel extends toward +x),
+    identity on the -x side; both hang outboard. The sign of zero counts (``-0.0`` is the -x
+    side). ``layout = "toward_minus_x"``: the identity on both sides, so both extend toward
+    -x (the +x one across the hub), Basilisk's RwPanels and FlexPanels geometry.
+    """
+    if layout == "toward_minus_x":
+        return np.eye(3)
+    if layout != "outboard":
+        raise ValueError(f"panel_layout = {layout!r} is invalid: expected one of {', '.join(map(repr, PANEL_LAYOUTS))}")
     return np.diag([-1.0, -1.0, 1.0]) if math.copysign(1.0, hinge_x) > 0 else np.eye(3)
 
 
@@ -61,7 +89,8 @@ def build_spacecraft(p: dict[str, Any], with_panels: bool, *, panel_damping: boo
     Parameters
     ----------
     p : dict
-        Validated parameters (see :data:`SPACECRAFT_PARAMETERS`).
+        Validated parameters (see :data:`SPACECRAFT_PARAMETERS`; ``panel_layout`` places the
+        panels, :func:`panel_root_dcm`).
     with_panels : bool
         Extended regime (hub + wheels + two panels) or compact (hub + wheels).
     panel_damping : bool
@@ -73,7 +102,8 @@ def build_spacecraft(p: dict[str, Any], with_panels: bool, *, panel_damping: boo
     if with_panels:
         for name, x_h in zip(PANEL_NAMES, (p["panel_hinge_x"], -p["panel_hinge_x"])):
             panels.append(HingedPanel(name, p["panel_mass"], p["panel_inertia"], p["panel_d"], p["panel_k"],
-                                      p["panel_c"] if panel_damping else 0.0, [x_h, 0.0, 0.0], panel_root_dcm(x_h)))
+                                      p["panel_c"] if panel_damping else 0.0, [x_h, 0.0, 0.0],
+                                      panel_root_dcm(x_h, p["panel_layout"])))
     return Spacecraft(hub, wheels, panels)
 
 
