@@ -21,6 +21,7 @@ import numpy as np
 
 from ...attitude import mrp_rate_matrix, mrp_to_dcm, skew
 from ...case import Case, hub_origin_state
+from ...jit import JIT_ENABLED
 from ...orbits.gravity import gravity_field
 from ...spacecraft import Spacecraft
 from ..base import Engine, Trajectory
@@ -234,11 +235,15 @@ class BsmEngine(Engine):
             return Trajectory(self.name, t_s, states[:, 0:3].copy(), states[:, 3:6].copy(), mrp_switches=switches)
         r_CN_N = np.empty((n, 3))
         v_CN_N = np.empty((n, 3))
-        for k, y in enumerate(states):
-            _, c, c_prime, _, _ = self.mass_properties(y)
-            NB = mrp_to_dcm(y[6:9]).T
-            r_CN_N[k] = y[0:3] + NB @ c
-            v_CN_N[k] = y[3:6] + NB @ (c_prime + np.cross(y[9:12], c))
+        if self.spacecraft.chains and JIT_ENABLED:
+            # compiled: a chain case records every step, and the reference loop takes ~1 ms per sample
+            kernel.system_com_states(np.ascontiguousarray(states, dtype=float), self.packed(), r_CN_N, v_CN_N)
+        else:
+            for k, y in enumerate(states):
+                _, c, c_prime, _, _ = self.mass_properties(y)
+                NB = mrp_to_dcm(y[6:9]).T
+                r_CN_N[k] = y[0:3] + NB @ c
+                v_CN_N[k] = y[3:6] + NB @ (c_prime + np.cross(y[9:12], c))
         theta_i = self.panel_theta_index
         return Trajectory(
             self.name,

@@ -478,6 +478,34 @@ def pre_step(t, y, args):
 
 
 @jit
+def system_com_states(states, args, r_out, v_out):
+    """System CoM position [m] and velocity [m/s] in N of recorded states (one row each):
+    ``r_BN_N + [NB] c`` and ``v_BN_N + [NB] (c' + omega x c)``, ``c``, ``c'`` of
+    :func:`mass_properties` (the outputs of cases with chains, where the reference loop is
+    slow)."""
+    hub, wheels, panels, mats, vecs, _, _, _, _, _, chains, chain_work = args
+    n_w = wheels.shape[0]
+    BN = mats[3]
+    c = vecs[0]
+    cp = vecs[1]
+    w_c = vecs[6]
+    tmp = vecs[7]
+    for k in range(states.shape[0]):
+        y = states[k]
+        mass_properties(y, hub, panels, mats, vecs, n_w, chains, chain_work)
+        _mrp_to_dcm(y[6:9], BN)
+        _matTvec(BN, c, tmp)
+        for i in range(3):
+            r_out[k, i] = y[i] + tmp[i]
+        _cross(y[9:12], c, w_c)
+        for i in range(3):
+            w_c[i] += cp[i]
+        _matTvec(BN, w_c, tmp)
+        for i in range(3):
+            v_out[k, i] = y[3 + i] + tmp[i]
+
+
+@jit
 def post_step(y, args):
     """MRP shadow switch (``|sigma| > 1``, strict) after a completed step; returns 1 if switched."""
     q = y[6] * y[6] + y[7] * y[7] + y[8] * y[8]

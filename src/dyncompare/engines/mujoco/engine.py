@@ -86,6 +86,18 @@ def system_com(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, 
     return r / m_tot, v / m_tot
 
 
+def subtree_system_com(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`system_com` of ``data.qpos``, ``data.qvel`` from MuJoCo's own subtree sums
+    (``subtree_com`` and ``subtree_linvel`` of the world body after ``mj_kinematics``,
+    ``mj_comPos``, ``mj_comVel``, ``mj_subtreeVel``): the same quantities to round-off, in
+    four C calls instead of one per body (used for the many samples of chain cases)."""
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    mujoco.mj_comVel(model, data)
+    mujoco.mj_subtreeVel(model, data)
+    return data.subtree_com[0].copy(), data.subtree_linvel[0].copy()
+
+
 class _MujocoEngine(Engine):
     """Common part: model, layout, kernels and the state bookkeeping."""
 
@@ -309,9 +321,13 @@ class MujocoMultibodyEngine(_MujocoEngine):
         n = qpos.shape[0]
         r_C, v_C = np.empty((n, 3)), np.empty((n, 3))
         d = self._out_data
+        com = subtree_system_com if self.sc.chains else None  # a chain case records every step
         for k in range(n):
             d.qpos[:] = qpos[k]
             d.qvel[:] = qvel[k]
+            if com is not None:
+                r_C[k], v_C[k] = com(self.model, d)
+                continue
             mujoco.mj_fwdPosition(self.model, d)
             r_C[k], v_C[k] = system_com(self.model, d)
         h_q, h_v = self._hub_q, self._hub_v

@@ -1,0 +1,55 @@
+"""Figures of scenarioCompareFlexPanels: cross-engine agreement and cost per step against N."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..plotting import LABELS, PALETTE, new_figure, project_style, semilogy_floor
+
+ENGINE_LABELS = {"bsm": "BSM (ours)", "mujoco": "MuJoCo (ours)"}
+
+
+@project_style()
+def plot_validity(rows: list[dict], bound_rad: float | None = 1e-12):
+    """Max hub attitude difference of BSM vs MuJoCo over the window against the DOF axis
+    of Basilisk's script (``6 + 4 N``), semilog; the check's bound dashed."""
+    fig, ax = new_figure()
+    dof = np.array([r["dof"] for r in rows])
+    err = np.array([r["cross_engine_attitude_max_rad"] for r in rows])
+    ax.semilogy(dof, semilogy_floor(err), "o-", color=PALETTE["cross"], label=LABELS["cross"])
+    for r in rows:
+        ax.annotate(f"N={r['n_segments']}", (r["dof"], max(r["cross_engine_attitude_max_rad"], 1e-18)),
+                    textcoords="offset points", xytext=(4, 4), fontsize=8)
+    if bound_rad is not None:
+        ax.axhline(bound_rad, ls="--", color="0.5", lw=0.8, label=f"check bound {bound_rad:g} rad")
+    ax.set_xlabel("DOF, 6 + 4 N (Basilisk's axis)")
+    ax.set_ylabel("max hub attitude difference [rad]")
+    ax.set_title("Agreement over the window against model size")
+    ax.legend()
+    return fig
+
+
+@project_style()
+def plot_runtime(rows: list[dict], fits: dict):
+    """Cost per RK4 step against the segments per array, one curve per engine, with its
+    affine fit ``a + b N`` dotted (log-log)."""
+    fig, ax = new_figure()
+    n = np.array([r["n_segments"] for r in rows], float)
+    grid = np.geomspace(n.min(), n.max(), 50) if n.min() < n.max() else n
+    for e in ("bsm", "mujoco"):
+        cost = np.array([r[f"{e}_s_per_step"] for r in rows]) * 1e6
+        f = fits.get(e)
+        label = ENGINE_LABELS[e]
+        if f is not None:
+            label += f": {f['fixed_s'] * 1e6:.3g} us + {f['per_segment_s'] * 1e6:.3g} us x N"
+            ax.plot(grid, (f["fixed_s"] + f["per_segment_s"] * grid) * 1e6, ":", color=PALETTE[e], lw=0.9)
+        ax.plot(n, cost, "o-", color=PALETTE[e], label=label)
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xticks(n, [f"{v:g}" for v in n])
+    ax.minorticks_off()
+    ax.set_xlabel("segments per array N")
+    ax.set_ylabel("cost per RK4 step [us]")
+    ax.set_title("Cost per step against model size (two arrays of N segments)")
+    ax.legend(loc="upper left", fontsize=8)
+    return fig
