@@ -93,9 +93,9 @@ def test_non_finite_state_stops_loudly():
 
 def test_progress_chunking_changes_nothing(monkeypatch):
     """The chunked loop behind the progress bar gives the same records, bit for bit."""
-    import dyncompare.integrator.rk4 as rk4
+    import dyncompare.integrator.driver as driver
 
-    monkeypatch.setattr(rk4, "PROGRESS_AFTER_S", 0.0)  # force the bar on
+    monkeypatch.setattr(driver, "PROGRESS_AFTER_S", 0.0)  # force the bar on
     y0 = np.array([1.0, 0.0])
     plain = propagate_fixed_step(_oscillator, _no_hook, y0, 0.01, 5003, 7, (np.array([1.0]),), compiled=True,
                                  progress=False)
