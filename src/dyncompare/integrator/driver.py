@@ -144,12 +144,10 @@ def check_count(name: str, value, low: int = 0) -> int:
 
 
 def check_positive(name: str, value, unit: str = "") -> float:
-    """``value`` as a finite float > 0."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        v = math.nan
-    if isinstance(value, bool) or not (math.isfinite(v) and v > 0.0):
+    """``value`` (a real number, not a bool or a string) as a finite float > 0."""
+    ok_type = isinstance(value, numbers.Real) and not isinstance(value, bool)
+    v = float(value) if ok_type else math.nan
+    if not (math.isfinite(v) and v > 0.0):
         raise ValueError(f"{name} must be a finite number > 0{f' [{unit}]' if unit else ''}, got {value!r}")
     return v
 

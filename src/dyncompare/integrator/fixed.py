@@ -121,7 +121,7 @@ def propagate_fixed_step(
     n_rec = n_steps // record_every + 1 if record_every > 0 else 0
     records = np.empty((max(n_rec, 1), y.size))
     work = np.empty((tab.stages + 1, y.size))
-    step = step_functions(tab, tab.weights(), compiled, in_place=True)
+    step = step_functions(tab, tab.weights()[:1], compiled, in_place=True)  # b: the propagated solution
     guard = None
     if compiled:
         loop = _fixed_loop
