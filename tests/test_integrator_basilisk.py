@@ -1,0 +1,110 @@
+"""The adaptive loop against Basilisk's own svIntegratorRKF45 / svIntegratorRKF78.
+
+The same wheel-and-panel spacecraft, stepped by our BSM engine through
+:func:`~dyncompare.integrator.propagate_adaptive` (one error norm per Basilisk state
+vector) and by Basilisk's back-substitution spacecraft with its adaptive integrator at
+the same task period and tolerance. Our BSM kernel and Basilisk's differ by round-off
+(their RK4 runs agree to ~1e-17 rad/s free floating, ~3e-16 in orbit, not bit for bit),
+so the adaptive runs can only agree to that level -- and they do only if every accept /
+reject decision and every step size is the same: a different sequence leaves a
+difference of the size of the local errors (>= 1e-12 here, 50x the bound at least), which the control runs
+(local extrapolation, a 2x tolerance) show.
+
+Needs PyPI ``bsk==2.12.1``; skipped otherwise.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("Basilisk", reason="Basilisk reference tests need bsk==2.12.1: pip install -e .[basilisk]")
+
+from Basilisk.simulation import svIntegrators  # noqa: E402
+
+from dyncompare.engines.base import tick_step  # noqa: E402
+from dyncompare.integrator import propagate_adaptive, propagate_fixed_step  # noqa: E402
+from dyncompare.jit import JIT_ENABLED  # noqa: E402
+from dyncompare.reference import basilisk as B  # noqa: E402
+from dyncompare.scenarios import compare_orbit_multibody as om  # noqa: E402
+from dyncompare.scenarios import compare_rw_panels as rw  # noqa: E402
+
+pytestmark = [pytest.mark.basilisk, pytest.mark.skipif(not JIT_ENABLED, reason="numba disabled")]
+
+BASILISK_INTEGRATORS = {"rkf45": svIntegrators.svIntegratorRKF45, "rkf78": svIntegrators.svIntegratorRKF78}
+
+
+def bsm_norm_groups(names: list[str]) -> np.ndarray:
+    """Basilisk's BSM state vectors: hub r, v, sigma, omega (3 each), all wheel speeds in
+    one vector (reactionWheelStateEffector), each panel's theta and theta_dot alone."""
+    bounds, i = [0], 0
+    while i < len(names):
+        if names[i].startswith(("r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B")):
+            i += 3
+        elif names[i].startswith("Omega_"):
+            while i < len(names) and names[i].startswith("Omega_"):
+                i += 1
+        else:
+            i += 1
+        bounds.append(i)
+    return np.array(bounds)
+
+
+def basilisk_final(engine, dt, n, integrator=None, tol=None):
+    run = B.build_spacecraft(engine.spacecraft, engine.mu, engine.r_CN_N0, engine.v_CN_N0, engine.omega0_BN_B, dt,
+                             n, 0)
+    if integrator is not None:
+        sco = run.handles["spacecraft"]
+        integ = BASILISK_INTEGRATORS[integrator](sco)
+        integ.relTol = tol
+        integ.absTol = tol
+        sco.setIntegrator(integ)
+        run.handles["integrator"] = integ  # Basilisk keeps a raw pointer: keep it alive
+    return run.execute().final
+
+
+def ours_final(engine, dt, n, integrator, tol, **kw):
+    rhs, post, args = engine.kernels(True)
+    y0 = engine.initial_state()
+    post(y0, args)
+    _, _, y, switches, _ = propagate_adaptive(integrator, rhs, None, post, y0, tick_step(dt), n, 0, args, rel_tol=tol,
+                                              abs_tol=tol, norm_groups=bsm_norm_groups(engine.state_names()),
+                                              compiled=True, progress=False, **kw)
+    return engine.outputs(np.array([n * tick_step(dt)]), y[None, :], switches)
+
+
+def ours_rk4_final(engine, dt, n):
+    rhs, post, args = engine.kernels(True)
+    y0 = engine.initial_state()
+    post(y0, args)
+    _, _, y, switches = propagate_fixed_step(rhs, post, y0, tick_step(dt), n, 0, args, compiled=True, progress=False)
+    return engine.outputs(np.array([n * tick_step(dt)]), y[None, :], switches)
+
+
+def omega_difference(a, b) -> float:
+    return float(np.max(np.abs(a.omega_BN_B[-1] - b.omega_BN_B[-1])))
+
+
+CASES = {
+    # free floating, 30 s of 0.5 s macro steps (Basilisk's Pareto RwPanels setting)
+    "rwpanels": lambda: rw.build_bsm(tf=30.0, dt=0.5, record_dt=30.0),
+    # in orbit (gravity, and Basilisk's gravity bookkeeping states), 300 s
+    "orbit": lambda: om.build_bsm(True, n_orbits=300.0 / 5800.0, dt=0.5, record_dt=0.5),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+@pytest.mark.parametrize("integrator, tol", [("rkf45", 1e-8), ("rkf78", 1e-10)])
+def test_adaptive_runs_agree_with_basilisk_to_the_engines_round_off(case, integrator, tol):
+    run = CASES[case]()
+    engine, dt, n = run.engine, run.dt, run.n_steps
+    floor = omega_difference(ours_rk4_final(engine, dt, n), basilisk_final(engine, dt, n))  # the kernels' round-off
+    theirs = basilisk_final(engine, dt, n, integrator, tol)
+    ours = ours_final(engine, dt, n, integrator, tol)
+    # 20x the RK4 floor (the adaptive runs take 5-30x more derivative evaluations) + 1e-16
+    assert omega_difference(ours, theirs) < 20.0 * floor + 1e-16, (omega_difference(ours, theirs), floor)
+    # controls: a different step sequence is visible far above that
+    other_tol = ours_final(engine, dt, n, integrator, 2.0 * tol)
+    extrapolated = ours_final(engine, dt, n, integrator, tol, extrapolate=True)
+    assert omega_difference(other_tol, theirs) > 50.0 * (20.0 * floor + 1e-16)
+    assert omega_difference(extrapolated, theirs) > 50.0 * (20.0 * floor + 1e-16)
