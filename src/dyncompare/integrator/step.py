@@ -28,7 +28,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..jit import JIT_ENABLED, jit
+from ..jit import jit
 
 
 @jit(cache=False)
@@ -158,8 +158,8 @@ def _compile(source: str, name: str):
     namespace: dict = {}
     exec(compile(source, f"<dyncompare.integrator step {name}>", "exec"), namespace)  # noqa: S102 - our own text
     py = namespace[name]
-    # exec'd code has no file for numba's disk cache; compiled once per process
-    return jit(py, cache=False) if JIT_ENABLED else py
+    # exec'd code has no file for numba's disk cache: compiled once per process
+    return jit(py, cache=False)
 
 
 def specialised_step(a: np.ndarray, c: np.ndarray, weights: np.ndarray, name: str = "step", in_place: bool = False):
