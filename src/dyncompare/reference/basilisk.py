@@ -7,10 +7,13 @@ never one of the two compared engines. This module builds, from one
 * Basilisk's back-substitution ``spacecraft.Spacecraft`` (:func:`run_spacecraft`), with
   balanced ``reactionWheelStateEffector`` wheels, one ``hingedRigidBodyStateEffector`` per
   panel, an optional ``extForceTorque`` torque and point-mass gravity;
-* Basilisk's MuJoCo scene ``MJScene`` (:func:`run_mjscene`) from an MJCF generated here
-  from the same description (:func:`mjcf_from_spacecraft`), with per-body ``NBodyGravity``
-  and the ``MJSystemCoM`` system centre of mass;
-* the point-mass orbit of scenarioCompareOrbit on ``MJScene`` (:func:`run_mjscene_point_mass`).
+* Basilisk's MuJoCo scene ``MJScene`` (:func:`run_mjscene`) from the MJCF of our own
+  MuJoCo engine's model (the ``MjSpec`` of :mod:`dyncompare.engines.mujoco.model`,
+  exported by :func:`mjcf_from_spacecraft`: one model, compiled bit-identically on both
+  sides, with the engine's names), with per-body ``NBodyGravity`` and the
+  ``MJSystemCoM`` system centre of mass;
+* the point-mass orbit of scenarioCompareOrbit on ``MJScene`` (:func:`run_mjscene_point_mass`,
+  MJCF of :func:`mjcf_point_mass`).
 
 Each is stepped by Basilisk's ``svIntegratorRK4`` with a task period of ``dt`` (integer
 nanoseconds, ``int(dt*1e9 + 0.5)`` as ``macros.sec2nano``), recording every
@@ -34,7 +37,7 @@ results, ``runtime_s`` still measured around ``ExecuteSimulation`` inside it. Se
 :func:`mjscene_in_process`; ``DYNCOMPARE_BASILISK_ISOLATE=1`` forces the subprocess.
 
 Units are SI throughout (m, m/s, kg, kg m^2, rad, rad/s, N m, s). Initial attitude is
-the identity (``sigma_BN = 0``), as in every scenario. See ``physics.md`` sections 1-8 for
+the identity (``sigma_BN = 0``), as in every scenario. See the :doc:`equations </book/equations>` for
 what Basilisk does with these inputs.
 """
 
@@ -44,7 +47,6 @@ import ctypes
 import math
 import os
 import pickle
-import re
 import subprocess
 import sys
 import tempfile
@@ -77,9 +79,8 @@ except ImportError as _exc:  # pragma: no cover - exercised only without bsk
         f"libmujoco 3.11); import failed with: {_exc}"
     ) from _exc
 
-from ..attitude import dcm_to_quaternion, mrp_shadow
-from ..checks import gravitational_parameter as _mu
-from ..checks import vec3 as _vec
+from ..attitude import mrp_shadow
+from ..case import Case, TimeGrid, hub_origin_state
 from ..engines.base import Trajectory
 from ..spacecraft.description import Spacecraft
 
@@ -113,6 +114,23 @@ else:
 
     _MJ_MODULES = (_bsk_mujoco, _MJSystemCoM)
 
+# our MuJoCo engine's model builders (the ``mujoco`` package keeps its libmujoco RTLD_LOCAL)
+import mujoco  # noqa: E402
+
+from ..engines.mujoco.model import (  # noqa: E402
+    HUB_BODY,
+    POINT_MASS_BODY,
+    model_differences,
+    multibody_model,
+    multibody_spec,
+    panel_joint_name,
+    point_mass_model,
+    point_mass_spec,
+    spec_to_xml,
+    wheel_joint_name,
+    wheel_motor_name,
+)
+
 __all__ = [
     "BASILISK_VERSION",
     "mjscene_in_process",
@@ -124,7 +142,6 @@ __all__ = [
     "mjcf_from_spacecraft",
     "mjcf_point_mass",
     "mjscene_initial_hub_state",
-    "mjscene_names",
     "run_mjscene",
     "run_mjscene_point_mass",
     "run_spacecraft",
@@ -133,7 +150,7 @@ __all__ = [
 
 #: Installed Basilisk version.
 BASILISK_VERSION: str = str(getattr(_bsk, "__version__", "unknown"))
-#: The version the reference figures of scenarios.md were measured with.
+#: The version the reference figures of Basilisk's documentation were measured with.
 EXPECTED_BASILISK_VERSION = "2.12.1"
 
 _TASK = "dynTask"
@@ -178,6 +195,24 @@ def _grid(dt: float, n_steps: int, record_every: int) -> _Grid:
     if isinstance(record_every, bool) or int(record_every) != record_every or record_every < 0:
         raise ValueError(f"record_every must be an integer >= 0 (0: final state only), got {record_every!r}")
     return _Grid(dt_ns, int(n_steps), int(record_every))
+
+
+def _case_grid(case: Case, grid: TimeGrid | None) -> _Grid:
+    g = case.grid if grid is None else grid
+    return _grid(g.dt, g.n_steps, g.record_every)
+
+
+def _constant_inputs(case: Case, engine: str, hinge_torque: bool = True) -> np.ndarray:
+    """The case's inputs as one row (wheel torques, hinge torques, force, torque_B);
+    ``ValueError`` for what this adapter cannot give Basilisk (also: hinged chains)."""
+    if case.spacecraft.chains:
+        raise ValueError(f"{engine}: hinged chains are not wired into the Basilisk adapter yet")
+    inputs = case.inputs
+    if not inputs.is_constant:
+        raise ValueError(f"{engine}: the Basilisk adapter takes constant inputs only (the case has a schedule)")
+    if not hinge_torque and not inputs.hinge_torque.is_zero:
+        raise ValueError(f"{engine}: hinge motor torques are not wired into Basilisk's MJScene by this adapter")
+    return inputs.packed()[1][0]
 
 
 def _col(v) -> list[list[float]]:
@@ -300,52 +335,30 @@ def _earth(mu: float):
 # --------------------------------------------------------------------------------------
 
 
-def build_spacecraft(
-    sc: Spacecraft,
-    mu: float,
-    r_CN_N0,
-    v_CN_N0,
-    omega0_B,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-    translational_only: bool = False,
-    *,
-    wheel_transverse: str = "factory",
-) -> BasiliskRun:
-    """Build Basilisk's back-substitution ``spacecraft.Spacecraft`` from ``sc``.
+def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transverse: str = "factory") -> BasiliskRun:
+    """Build Basilisk's back-substitution ``spacecraft.Spacecraft`` of a case.
 
     Parameters
     ----------
-    sc : Spacecraft
-        The one description. Hub: ``mHub = hub.mass``, ``IHubPntBc_B =
-        sc.bsm_hub_inertia`` (core + every wheel tensor, the balanced wheels add no
-        mass or inertia of their own), ``r_BcB_B``. Wheels: balanced
-        ``reactionWheelStateEffector`` via ``simIncludeRW.rwFactory`` (axis, ``Js = js``,
-        initial speed, no torque limits, no friction), driven by one constant
-        ``ArrayMotorTorqueMsg`` written before start (so the torque acts from t = 0,
-        physics.md section 3). Panels: one ``hingedRigidBodyStateEffector`` each.
-        ``external_torque_B`` (if non-zero): ``extForceTorque.extTorquePntB_B``.
-    mu : float
-        Gravitational parameter [m^3/s^2]; point-mass central body at the origin
-        (``gravBodyFactory`` Earth with ``mu`` overridden). 0: no gravity.
-    r_CN_N0, v_CN_N0 : array_like (3,)
-        Initial *system centre of mass* position [m] and velocity [m/s], inertial
-        (``hub.r_CN_NInit``, ``hub.v_CN_NInit``; Basilisk moves the hub origin by the
-        initial CoM offset itself).
-    omega0_B : array_like (3,)
-        Initial hub rate in B [rad/s]; initial attitude is the identity.
-    dt : float
-        Task period = RK4 step [s] (integer nanoseconds).
-    n_steps : int
-        Number of steps; stop time ``n_steps * dt``.
-    record_every : int
-        Ticks between samples, t = 0 included; 0 records only the final state (no
-        recorders, as the runtime protocol wants).
-    translational_only : bool
-        Basilisk's ``pointMassTranslationalOnly`` (scenarioCompareOrbit): only position
-        and velocity are states. Requires a spacecraft without wheels, panels or
-        external torque, and ``r_BcB_B = 0``.
+    case : Case
+        Hub: ``mHub = hub.mass``, ``IHubPntBc_B = sc.bsm_hub_inertia`` (core + every
+        wheel tensor; the balanced wheels add no mass or inertia of their own),
+        ``r_BcB_B``; ``r_CN_NInit``, ``v_CN_NInit`` = the case's system-CoM state (Basilisk
+        moves the hub origin by the initial CoM offset itself), ``sigma_BNInit``,
+        ``omega_BN_BInit``. Wheels: balanced ``reactionWheelStateEffector`` via
+        ``simIncludeRW.rwFactory`` (axis, ``Js = js``, the case's initial speed, a finite
+        ``wheel_torque_max`` as ``useMaxTorque``/``maxTorque``, no friction), driven by one
+        constant ``ArrayMotorTorqueMsg`` written before start (the torque acts from t = 0).
+        Panels: one ``hingedRigidBodyStateEffector`` each (initial angle and rate of the
+        case; a hinge motor torque through its ``motorTorqueInMsg``). External force and
+        torque: ``extForceTorque`` (``extForce_N`` or ``extForce_B``, ``extTorquePntB_B``).
+        Point-mass gravity at the origin (``gravBodyFactory`` Earth with ``mu``
+        overridden) when the case has gravity. ``translational_only``: Basilisk's
+        ``pointMassTranslationalOnly``.
+    grid : TimeGrid, optional
+        Steps and sampling (default the case's): task period = RK4 step in integer
+        nanoseconds, ``n_steps`` ticks, a sample every ``record_every`` ticks with t = 0
+        included; 0 records only the final state (no recorders: the runtime protocol).
     wheel_transverse : {"factory", "description"}
         Wheel transverse inertia handed to Basilisk: the factory's ``Jt = Jg = Js/2``
         (what the reference scripts use) or each wheel's ``jt``. The balanced wheel model
@@ -356,23 +369,18 @@ def build_spacecraft(
     BasiliskRun
         ``execute()`` gives a :class:`Trajectory` with ``engine="basilisk_bsm"``.
     """
-    grid = _grid(dt, n_steps, record_every)
-    mu = _mu(mu)
-    r0 = _vec("r_CN_N0", r_CN_N0)
-    v0 = _vec("v_CN_N0", v_CN_N0)
-    w0 = _vec("omega0_B", omega0_B)
+    grid = _case_grid(case, grid)
+    sc, mu, init = case.spacecraft, case.mu, case.initial
+    translational_only = case.translational_only
     if wheel_transverse not in ("factory", "description"):
         raise ValueError(f"wheel_transverse must be 'factory' or 'description', got {wheel_transverse!r}")
-    torque = np.asarray(sc.external_torque_B, float)
-    if translational_only:
-        if sc.wheels or sc.panels:
-            raise ValueError("translational_only needs a spacecraft without wheels or panels (state effectors)")
-        if np.any(torque != 0):
-            raise ValueError("translational_only ignores torques: external_torque_B must be zero")
-        if np.any(sc.hub.r_BcB_B != 0):
-            raise ValueError("translational_only needs r_BcB_B = 0")
+    u = _constant_inputs(case, "basilisk_bsm")
+    n_w, n_p = len(sc.wheels), len(sc.panels)
+    torque = u[n_w + n_p + 3 : n_w + n_p + 6]
+    force = u[n_w + n_p : n_w + n_p + 3]
     if len(sc.wheels) > len(messaging.ArrayMotorTorqueMsgPayload().motorTorque):
         raise ValueError("too many reaction wheels for Basilisk's motor-torque message")
+    r0, v0, w0 = init.r_CN_N, init.v_CN_N, init.omega_BN_B
 
     sim = _new_sim(grid)
     h: dict[str, Any] = {}
@@ -386,7 +394,7 @@ def build_spacecraft(
     sco.hub.IHubPntBc_B = np.asarray(sc.bsm_hub_inertia, float).tolist()
     sco.hub.r_CN_NInit = _col(r0)
     sco.hub.v_CN_NInit = _col(v0)
-    sco.hub.sigma_BNInit = _col(np.zeros(3))
+    sco.hub.sigma_BNInit = _col(init.sigma_BN)
     sco.hub.omega_BN_BInit = _col(w0)
     sim.AddModelToTask(_TASK, sco)  # first: the dynamics integrate before the other modules run
     integrator = svIntegrators.svIntegratorRK4(sco)
@@ -397,26 +405,29 @@ def build_spacecraft(
     if sc.wheels:
         rw_effector = reactionWheelStateEffector.ReactionWheelStateEffector()
         factory = simIncludeRW.rwFactory()
-        for w in sc.wheels:
+        limits = case.inputs.wheel_torque_max
+        for w, omega0, limit in zip(sc.wheels, init.wheel_speeds, limits):
             rw = factory.create(
                 "custom",
                 [float(x) for x in w.spin_axis_B],
                 Js=float(w.js),
                 Omega=0.0,  # the factory takes RPM; the exact rad/s value is set below
                 rWB_B=[0.0, 0.0, 0.0],
-                useMaxTorque=False,
+                useMaxTorque=bool(np.isfinite(limit)),
                 useMinTorque=False,
             )
-            rw.Omega = float(w.omega0)  # [rad/s] relative to the hub
+            if np.isfinite(limit):
+                rw.u_max = float(limit)
+            rw.Omega = float(omega0)  # [rad/s] relative to the hub
             if wheel_transverse == "description":
                 rw.Jt = float(w.jt)
                 rw.Jg = float(w.jt)
         factory.addToSpacecraft("rw", rw_effector, sco)
         sim.AddModelToTask(_TASK, rw_effector)
         n_max = len(messaging.ArrayMotorTorqueMsgPayload().motorTorque)
-        u = [float(w.motor_torque) for w in sc.wheels]
+        u_w = [float(x) for x in case.inputs.wheel_torque.values[0]]  # Basilisk clamps with useMaxTorque
         cmd = messaging.ArrayMotorTorqueMsg()
-        cmd.write(messaging.ArrayMotorTorqueMsgPayload(motorTorque=u + [0.0] * (n_max - len(u))))
+        cmd.write(messaging.ArrayMotorTorqueMsgPayload(motorTorque=u_w + [0.0] * (n_max - len(u_w))))
         rw_effector.rwMotorCmdInMsg.subscribeTo(cmd)
         h.update(rw_effector=rw_effector, rw_factory=factory, rw_cmd_msg=cmd)
 
@@ -426,7 +437,8 @@ def build_spacecraft(
         h.update(grav_factory=grav_factory, earth=earth)
 
     panels = []
-    for p in sc.panels:
+    hinge_msgs = []
+    for k, p in enumerate(sc.panels):
         hp = hingedRigidBodyStateEffector.HingedRigidBodyStateEffector()
         hp.ModelTag = f"panel{len(panels)}"
         hp.mass = float(p.mass)
@@ -436,17 +448,29 @@ def build_spacecraft(
         hp.c = float(p.c)
         hp.r_HB_B = _col(p.r_HB_B)
         hp.dcm_HB = np.asarray(p.dcm_HB, float).tolist()
-        hp.thetaInit = float(p.theta0)
-        hp.thetaDotInit = float(p.theta_dot0)
+        hp.thetaInit = float(init.hinge_theta[k])
+        hp.thetaDotInit = float(init.hinge_theta_dot[k])
+        if u[n_w + k] != 0.0:
+            msg = messaging.ArrayMotorTorqueMsg()
+            msg.write(messaging.ArrayMotorTorqueMsgPayload(motorTorque=[float(u[n_w + k])]))
+            hp.motorTorqueInMsg.subscribeTo(msg)
+            hinge_msgs.append(msg)
         sco.addStateEffector(hp)
         sim.AddModelToTask(_TASK, hp)
         panels.append(hp)
     h["panels"] = panels
+    h["hinge_msgs"] = hinge_msgs
 
-    if np.any(torque != 0):
+    if np.any(torque != 0) or np.any(force != 0):
         ext = extForceTorque.ExtForceTorque()
         ext.ModelTag = "externalTorque"
-        ext.extTorquePntB_B = _col(torque)
+        if np.any(torque != 0):
+            ext.extTorquePntB_B = _col(torque)
+        if np.any(force != 0):
+            if case.inputs.force_frame == "N":
+                ext.extForce_N = _col(force)
+            else:
+                ext.extForce_B = _col(force)
         sco.addDynamicEffector(ext)
         sim.AddModelToTask(_TASK, ext)
         h["ext_torque"] = ext
@@ -507,19 +531,8 @@ def build_spacecraft(
     return BasiliskRun("basilisk_bsm", sim, grid.stop_ns, h, collect, info={"dt_ns": grid.dt_ns})
 
 
-def run_spacecraft(
-    sc: Spacecraft,
-    mu: float,
-    r_CN_N0,
-    v_CN_N0,
-    omega0_B,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-    translational_only: bool = False,
-    **kwargs,
-) -> Trajectory:
-    """Propagate ``sc`` with Basilisk's ``spacecraft.Spacecraft`` (BSM) and return the
+def run_spacecraft(case: Case, grid: TimeGrid | None = None, **kwargs) -> Trajectory:
+    """Propagate a case with Basilisk's ``spacecraft.Spacecraft`` (BSM) and return the
     :class:`Trajectory` (``engine="basilisk_bsm"``).
 
     Parameters are those of :func:`build_spacecraft`. Outputs: ``r_CN_N``/``v_CN_N``
@@ -527,159 +540,54 @@ def run_spacecraft(
     short set, switching after each step), ``omega_BN_B`` [rad/s], ``wheel_speeds``
     [rad/s] relative to the hub, ``panel_theta`` [rad], ``panel_theta_dot`` [rad/s],
     ``mrp_switches``; ``extras["r_BN_N"]``, ``extras["v_BN_N"]`` hub origin;
-    ``final`` the one-sample trajectory at ``n_steps * dt`` (also when that is off the
+    ``final`` the one-sample trajectory at the end of the grid (also when that is off the
     sampling grid). Sample times are ``t_ns / 1e9``. ``translational_only`` gives
     ``sigma_BN = omega_BN_B = None``.
     """
-    return build_spacecraft(
-        sc, mu, r_CN_N0, v_CN_N0, omega0_B, dt, n_steps, record_every, translational_only, **kwargs
-    ).execute()
+    return build_spacecraft(case, grid, **kwargs).execute()
 
 
 # --------------------------------------------------------------------------------------
-# MJCF from the description
+# MJCF: the specs of our MuJoCo engine, exported
 # --------------------------------------------------------------------------------------
 
 
-def _f(x: float) -> str:
-    """Shortest round-trip text of a float (MuJoCo parses it back exactly)."""
-    return repr(float(x))
-
-
-def _fs(values) -> str:
-    return " ".join(_f(x) for x in values)
-
-
-_NAME_OK = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-
-
-def mjscene_names(sc: Spacecraft) -> tuple[list[str], list[str]]:
-    """MJCF body/joint/actuator names of the wheels and panels of ``sc``.
-
-    A description name is used when it is a plain identifier and unique (e.g. ``rw_x``);
-    otherwise ``rw<i>`` / ``panel<i>``. ``hub`` is reserved for the hub.
-    """
-    used = {"hub", "world"}
-    out = []
-    for kind, items in (("rw", sc.wheels), ("panel", sc.panels)):
-        names = []
-        for i, item in enumerate(items):
-            name = str(item.name)
-            if not _NAME_OK.match(name) or name in used:
-                name = f"{kind}{i}"
-                while name in used:
-                    name += "_"
-            used.add(name)
-            names.append(name)
-        out.append(names)
-    return out[0], out[1]
-
-
-def _inertial_attrs(tensor: np.ndarray) -> str:
-    """MJCF ``<inertial>`` attributes of a symmetric tensor given in body axes.
-
-    Diagonal: ``fullinertia="ixx iyy izz 0 0 0"`` (what the reference scripts write).
-    Otherwise the principal frame is computed here (``numpy.linalg.eigh``) and written as
-    ``quat`` + ``diaginertia``: MuJoCo's own diagonalization of ``fullinertia`` is only
-    accurate to ~1e-8 relative (measured 1e-5 kg m^2 on a 400 kg m^2 tensor).
-    """
-    t = np.asarray(tensor, float)
-    if np.count_nonzero(t - np.diag(np.diag(t))) == 0:
-        return f'fullinertia="{_fs([t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2]])}"'
-    moments, V = np.linalg.eigh(0.5 * (t + t.T))
-    if np.linalg.det(V) < 0:
-        V[:, 2] = -V[:, 2]
-    # MuJoCo: x_body = R(quat) x_principal with R(quat) = V; dcm_to_quaternion(C) has R(q) = C^T
-    return f'quat="{_fs(dcm_to_quaternion(V.T))}" diaginertia="{_fs(moments)}"'
+def _mjcf(spec, model) -> str:
+    """MJCF text of ``spec`` for ``MJScene``, checked to compile to ``model`` bitwise."""
+    xml = spec_to_xml(spec)
+    diff = model_differences(mujoco.MjModel.from_xml_string(xml), model)
+    if diff:  # pragma: no cover - only if MuJoCo's XML writer loses digits again
+        raise RuntimeError(f"the exported MJCF compiles to a different model than our engine's: {diff}")
+    return xml
 
 
 def mjcf_from_spacecraft(sc: Spacecraft) -> str:
-    """The MJCF of ``sc`` for ``MJScene`` (physics.md section 7.1).
+    """The MJCF of ``sc`` for ``MJScene``: our MuJoCo engine's own spec
+    (:func:`~dyncompare.engines.mujoco.model.multibody_spec`, :ref:`MuJoCo model <equations-mujoco-model>`)
+    written by :func:`~dyncompare.engines.mujoco.model.spec_to_xml`.
 
-    * hub: ``<freejoint/>``, inertial at ``r_BcB_B`` with the *core* inertia only;
-    * each wheel: a body at the hub origin with a ``hinge`` about its spin axis, its mass
-      (1e-6 kg by default) and its full tensor ``js g g^T + jt (I - g g^T)``, driven by a
-      ``<motor>`` (gear 1: ``ctrl`` is the motor torque [N m]);
-    * tensors: ``fullinertia`` when diagonal in B, else ``quat`` + ``diaginertia`` of the
-      principal frame (see :func:`_inertial_attrs`);
-    * each panel: a body at ``r_HB_B`` whose frame is the hinge frame H
-      (``quat`` = Euler parameters of ``dcm_HB``: ``"0 0 0 1"`` for ``diag(-1,-1,1)``, none
-      for the identity), ``hinge`` about local y with ``stiffness=k damping=c
-      springref=0``, inertial at local ``(-d, 0, 0)`` with ``fullinertia`` =
-      ``IPntS_S``. The panel frame at deflection q is then ``[SB] = M2(q)[HB]``, as in the
-      BSM hinged body.
-
-    Gravity off, contact and constraint disabled. Body order: hub, wheels, panels;
-    actuator order: wheels.
+    The text compiles to a model bit-identical to
+    :func:`~dyncompare.engines.mujoco.model.multibody_model` in every
+    numeric array (masses, inertias and their frames, body poses, joints, springs,
+    dampers, actuators); checked here on every call (``RuntimeError`` otherwise). Names
+    are the engine's: body ``hub`` (free joint ``hub_free``), each wheel's body, hinge
+    ``<wheel>_spin`` and motor ``<wheel>_motor``, each panel's body and hinge
+    ``<panel>_hinge``. ``MJScene`` adds the sites it needs itself (``<body>_com`` at each
+    body's CoM, ``<body>_origin``), so nothing is added to the spec.
     """
-    wheel_names, panel_names = mjscene_names(sc)
-    hub = sc.hub
-    lines = [
-        '<mujoco model="dyncompare">',
-        '  <option gravity="0 0 0">',
-        '    <flag contact="disable" constraint="disable"/>',
-        "  </option>",
-        "  <worldbody>",
-        '    <body name="hub">',
-        "      <freejoint/>",
-        f'      <inertial pos="{_fs(hub.r_BcB_B)}" mass="{_f(hub.mass)}" {_inertial_attrs(hub.inertia_Bc_B)}/>',
-    ]
-    for name, w in zip(wheel_names, sc.wheels):
-        lines += [
-            f'      <body name="{name}" pos="0 0 0">',
-            f'        <joint name="{name}" type="hinge" axis="{_fs(w.spin_axis_B)}"/>',
-            f'        <inertial pos="0 0 0" mass="{_f(w.mass)}" {_inertial_attrs(w.inertia_B)}/>',
-            "      </body>",
-        ]
-    for name, p in zip(panel_names, sc.panels):
-        quat = ""
-        if not np.array_equal(np.asarray(p.dcm_HB, float), np.eye(3)):
-            quat = f' quat="{_fs(dcm_to_quaternion(p.dcm_HB))}"'
-        Is = np.asarray(p.inertia_S, float)
-        lines += [
-            f'      <body name="{name}" pos="{_fs(p.r_HB_B)}"{quat}>',
-            f'        <joint name="{name}" type="hinge" axis="0 1 0" stiffness="{_f(p.k)}" '
-            f'damping="{_f(p.c)}" springref="0"/>',
-            f'        <inertial pos="{_f(-p.d)} 0 0" mass="{_f(p.mass)}" fullinertia="{_fs(Is)} 0 0 0"/>',
-            "      </body>",
-        ]
-    lines += ["    </body>", "  </worldbody>"]
-    if sc.wheels:
-        lines.append("  <actuator>")
-        lines += [f'    <motor name="{n}" joint="{n}"/>' for n in wheel_names]
-        lines.append("  </actuator>")
-    lines.append("</mujoco>")
-    return "\n".join(lines) + "\n"
+    return _mjcf(multibody_spec(sc), multibody_model(sc))
 
 
 def mjcf_point_mass(mass: float, inertia_diag) -> str:
-    """MJCF of scenarioCompareOrbit: one body ``sat`` on three slide joints x, y, z."""
-    mass = float(mass)
-    if not (math.isfinite(mass) and mass > 0):
-        raise ValueError(f"mass must be a finite number > 0 [kg], got {mass!r}")
-    inertia = _vec("inertia_diag", inertia_diag)
-    if np.any(inertia <= 0):
-        raise ValueError(f"inertia_diag must be > 0 [kg m^2], got {inertia_diag!r}")
-    return (
-        '<mujoco model="dyncompare_point_mass">\n'
-        '  <option gravity="0 0 0">\n'
-        '    <flag contact="disable" constraint="disable"/>\n'
-        "  </option>\n"
-        "  <worldbody>\n"
-        '    <body name="sat">\n'
-        '      <joint name="sat_x" axis="1 0 0" type="slide"/>\n'
-        '      <joint name="sat_y" axis="0 1 0" type="slide"/>\n'
-        '      <joint name="sat_z" axis="0 0 1" type="slide"/>\n'
-        f'      <inertial pos="0 0 0" mass="{_f(mass)}" diaginertia="{_fs(inertia)}"/>\n'
-        "    </body>\n"
-        "  </worldbody>\n"
-        "</mujoco>\n"
-    )
+    """MJCF of scenarioCompareOrbit for ``MJScene``: our engine's point-mass spec
+    (:func:`~dyncompare.engines.mujoco.model.point_mass_spec`: body ``body`` on slide
+    joints ``x``, ``y``, ``z``), checked as in :func:`mjcf_from_spacecraft`."""
+    return _mjcf(point_mass_spec(mass, inertia_diag), point_mass_model(mass, inertia_diag))
 
 
-def mjscene_initial_hub_state(sc: Spacecraft, r_CN_N0, v_CN_N0, omega0_B):
-    """Hub-origin state of the MuJoCo free joint for a given system-CoM state
-    (physics.md section 7.8), identity initial attitude.
+def mjscene_initial_hub_state(case: Case):
+    """Hub-origin state of the MuJoCo free joint for the case's system-CoM state
+    (:ref:`free joint <equations-mujoco-free-joint>`), by :func:`dyncompare.case.hub_origin_state`.
 
     ``c`` is the system CoM from the hub origin with the MuJoCo masses (wheels included)
     at the initial deflections; ``c'`` its hub-frame rate from the initial hinge rates.
@@ -687,18 +595,16 @@ def mjscene_initial_hub_state(sc: Spacecraft, r_CN_N0, v_CN_N0, omega0_B):
     Returns
     -------
     r_BN_N, v_BN_N, c_B : ndarray (3,)
-        ``r_BN_N = r_CN_N0 - c`` [m], ``v_BN_N = v_CN_N0 - omega0 x c - c'`` [m/s], ``c`` [m].
+        Hub-origin position [m] and velocity [m/s], and ``c`` [m].
     """
-    r0 = _vec("r_CN_N0", r_CN_N0)
-    v0 = _vec("v_CN_N0", v_CN_N0)
-    w0 = _vec("omega0_B", omega0_B)
-    c = sc.system_com_B(include_wheels=True)
-    r_B = r0 - c
-    v_B = v0 - np.cross(w0, c)
-    if any(p.theta_dot0 != 0 for p in sc.panels):
-        m_total = sc.hub.mass + sum(w.mass for w in sc.wheels) + sum(p.mass for p in sc.panels)
-        c_prime = sum(p.mass * p.d * p.theta_dot0 * p.dcm_SB(p.theta0)[2] for p in sc.panels) / m_total
-        v_B = v_B - c_prime
+    sc, init = case.spacecraft, case.initial
+    c = sc.system_com_B(init.hinge_theta, include_wheels=True)
+    m_total = sc.hub.mass + sum(w.mass for w in sc.wheels) + sum(p.mass for p in sc.panels)
+    c_prime = np.zeros(3)
+    for p, th, thd in zip(sc.panels, init.hinge_theta, init.hinge_theta_dot):
+        if thd != 0:
+            c_prime = c_prime + p.mass * p.d * thd * p.dcm_SB(th)[2] / m_total
+    r_B, v_B = hub_origin_state(init.r_CN_N, init.v_CN_N, init.sigma_BN, init.omega_BN_B, c, c_prime)
     return r_B, v_B, c
 
 
@@ -775,28 +681,19 @@ def _run_in_worker(builder: str, args: tuple, kwargs: dict) -> Trajectory:
     return payload
 
 
-def build_mjscene(
-    sc: Spacecraft,
-    mu: float,
-    r_CN_N0,
-    v_CN_N0,
-    omega0_B,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-) -> BasiliskRun | _IsolatedRun:
-    """Build Basilisk's ``MJScene`` of ``sc`` (MJCF of :func:`mjcf_from_spacecraft`).
+def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _IsolatedRun:
+    """Build Basilisk's ``MJScene`` of a case (MJCF of :func:`mjcf_from_spacecraft`).
 
     ``extraEoMCall = True`` and ``highOrderAttitudeIntegration = True`` (set before
-    initialization), ``svIntegratorRK4``; wheel motor torques through each motor's
-    ``SingleActuatorMsg`` (constant, read inside every derivative evaluation);
-    ``external_torque_B`` (if non-zero) through a torque actuator at the hub origin site
-    (body axes); gravity (``mu > 0``) through ``gravBodyFactory().addBodiesTo(scene)``,
-    which creates one ``NBodyGravity`` with every body as a target (each body's weight at
-    its own CoM); ``MJSystemCoM`` after the scene in the same task for the system CoM.
-    Initial state per :func:`mjscene_initial_hub_state`: hub origin at ``r_CN_N0 - c``,
-    velocity ``v_CN_N0 - omega0 x c``, rate ``omega0_B``, hinges at ``theta0`` /
-    ``theta_dot0``, wheels at ``omega0``.
+    initialization), ``svIntegratorRK4``; wheel motor torques (clamped to the case's
+    limits) through each motor's ``SingleActuatorMsg`` (constant, read inside every
+    derivative evaluation); the external torque through a torque actuator and the external
+    force through a force actuator at the hub origin site; gravity (when the case has it)
+    through ``gravBodyFactory().addBodiesTo(scene)``, which creates one ``NBodyGravity``
+    with every body as a target (each body's weight at its own CoM); ``MJSystemCoM`` after
+    the scene in the same task for the system CoM. Initial state per
+    :func:`mjscene_initial_hub_state`, the case's attitude and rate, hinge angles and rates,
+    wheel speeds. Hinge motor torques are not wired (``ValueError``).
 
     Parameters are those of :func:`build_spacecraft` (no ``translational_only``).
 
@@ -812,45 +709,58 @@ def build_mjscene(
         ``extras``: ``r_BN_N``/``v_BN_N`` of the hub origin site and the MRP as published
         (``sigma_BN_published``, possibly the long set).
     """
-    grid = _grid(dt, n_steps, record_every)
-    mu = _mu(mu)
-    r_B0, v_B0, c_B = mjscene_initial_hub_state(sc, r_CN_N0, v_CN_N0, omega0_B)
-    w0 = _vec("omega0_B", omega0_B)
-    wheel_names, panel_names = mjscene_names(sc)
+    if case.translational_only:
+        return build_mjscene_point_mass(case, grid)
+    grid_ns = _case_grid(case, grid)
+    sc, mu, init = case.spacecraft, case.mu, case.initial
+    u = _constant_inputs(case, "basilisk_mjscene", hinge_torque=False)
+    n_w, n_p = len(sc.wheels), len(sc.panels)
+    r_B0, v_B0, c_B = mjscene_initial_hub_state(case)
+    w0 = init.omega_BN_B
     xml = mjcf_from_spacecraft(sc)
     if not mjscene_in_process():
-        args = (sc, mu, r_CN_N0, v_CN_N0, omega0_B, dt, n_steps, record_every)
-        return _IsolatedRun("basilisk_mjscene", grid.stop_ns, "build_mjscene", args, info={"mjcf": xml, "isolated": True})
-    mujoco, MJSystemCoM = _mujoco_modules()
+        return _IsolatedRun("basilisk_mjscene", grid_ns.stop_ns, "build_mjscene", (case, grid),
+                            info={"mjcf": xml, "isolated": True})
+    grid = grid_ns
+    bsk_mujoco, MJSystemCoM = _mujoco_modules()
 
     sim = _new_sim(grid)
     h: dict[str, Any] = {}
-    scene = mujoco.MJScene(xml)
+    scene = bsk_mujoco.MJScene(xml)
     scene.ModelTag = "mjscene"
     scene.extraEoMCall = True
     scene.highOrderAttitudeIntegration = True
     sim.AddModelToTask(_TASK, scene, 1)
     integrator = svIntegrators.svIntegratorRK4(scene)
     scene.setIntegrator(integrator)
-    hub = scene.getBody("hub")
+    hub = scene.getBody(HUB_BODY)
     h.update(scene=scene, integrator=integrator, hub=hub)
 
     motor_msgs = []
-    for name, w in zip(wheel_names, sc.wheels):
-        actuator = scene.getSingleActuator(name)
+    for k, w in enumerate(sc.wheels):
+        actuator = scene.getSingleActuator(wheel_motor_name(w.name))
         msg = messaging.SingleActuatorMsg()
-        msg.write(messaging.SingleActuatorMsgPayload(input=float(w.motor_torque)))
+        msg.write(messaging.SingleActuatorMsgPayload(input=float(u[k])))
         actuator.actuatorInMsg.subscribeTo(msg)
         motor_msgs.append((actuator, msg))
     h["motor_msgs"] = motor_msgs
 
-    torque = np.asarray(sc.external_torque_B, float)
+    torque = u[n_w + n_p + 3 : n_w + n_p + 6]
     if np.any(torque != 0):
         t_act = scene.addTorqueActuator("externalTorque", hub.getOrigin())
         t_msg = messaging.TorqueAtSiteMsg()
         t_msg.write(messaging.TorqueAtSiteMsgPayload(torque_S=[float(x) for x in torque]))
         t_act.torqueInMsg.subscribeTo(t_msg)
         h["ext_torque"] = (t_act, t_msg)
+    force = u[n_w + n_p : n_w + n_p + 3]
+    if np.any(force != 0):
+        if case.inputs.force_frame != "B":
+            raise ValueError("basilisk_mjscene: the adapter applies an external force in hub axes (force_frame 'B') only")
+        f_act = scene.addForceActuator("externalForce", hub.getOrigin())
+        f_msg = messaging.ForceAtSiteMsg()
+        f_msg.write(messaging.ForceAtSiteMsgPayload(force_S=[float(x) for x in force]))
+        f_act.forceInMsg.subscribeTo(f_msg)
+        h["ext_force"] = (f_act, f_msg)
 
     if mu > 0:
         grav_factory, earth = _earth(mu)
@@ -866,8 +776,8 @@ def build_mjscene(
     ch_com = _channel(sim, com.comStatesOutMsg, grid, 0)
     ch_hub = _channel(sim, hub.getCenterOfMass().stateOutMsg, grid, 0)
     ch_origin = _channel(sim, hub.getOrigin().stateOutMsg, grid, 0)
-    wheel_joints = [scene.getBody(n).getScalarJoint(n) for n in wheel_names]
-    panel_joints = [scene.getBody(n).getScalarJoint(n) for n in panel_names]
+    wheel_joints = [scene.getBody(w.name).getScalarJoint(wheel_joint_name(w.name)) for w in sc.wheels]
+    panel_joints = [scene.getBody(p.name).getScalarJoint(panel_joint_name(p.name)) for p in sc.panels]
     ch_wheels = [_channel(sim, j.stateDotOutMsg, grid, 0) for j in wheel_joints]
     ch_theta = [_channel(sim, j.stateOutMsg, grid, 0) for j in panel_joints]
     ch_theta_dot = [_channel(sim, j.stateDotOutMsg, grid, 0) for j in panel_joints]
@@ -875,15 +785,17 @@ def build_mjscene(
 
     sim.InitializeSimulation()
     # initial conditions after initialization (the compiled qpos0/qvel0 are overwritten)
-    for joint, p in zip(panel_joints, sc.panels):
-        joint.setPosition(float(p.theta0))
-        if p.theta_dot0 != 0:
-            joint.setVelocity(float(p.theta_dot0))
-    for joint, w in zip(wheel_joints, sc.wheels):
-        if w.omega0 != 0:
-            joint.setVelocity(float(w.omega0))
+    for joint, th, thd in zip(panel_joints, init.hinge_theta, init.hinge_theta_dot):
+        joint.setPosition(float(th))
+        if thd != 0:
+            joint.setVelocity(float(thd))
+    for joint, omega in zip(wheel_joints, init.wheel_speeds):
+        if omega != 0:
+            joint.setVelocity(float(omega))
     hub.setPosition([float(x) for x in r_B0])
     hub.setVelocity([float(x) for x in v_B0])
+    if np.any(init.sigma_BN != 0):
+        hub.setAttitude([float(x) for x in init.sigma_BN])
     hub.setAttitudeRate([float(x) for x in w0])
 
     def collect_one(run: BasiliskRun, final: bool) -> Trajectory:
@@ -924,77 +836,47 @@ def build_mjscene(
     )
 
 
-def run_mjscene(
-    sc: Spacecraft,
-    mu: float,
-    r_CN_N0,
-    v_CN_N0,
-    omega0_B,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-) -> Trajectory:
-    """Propagate ``sc`` with Basilisk's ``MJScene`` and return the :class:`Trajectory`
+def run_mjscene(case: Case, grid: TimeGrid | None = None) -> Trajectory:
+    """Propagate a case with Basilisk's ``MJScene`` and return the :class:`Trajectory`
     (``engine="basilisk_mjscene"``); see :func:`build_mjscene`."""
-    return build_mjscene(sc, mu, r_CN_N0, v_CN_N0, omega0_B, dt, n_steps, record_every).execute()
+    return build_mjscene(case, grid).execute()
 
 
-def build_mjscene_point_mass(
-    mass: float,
-    inertia_diag,
-    mu: float,
-    r_N0,
-    v_N0,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-) -> BasiliskRun | _IsolatedRun:
-    """Build the ``MJScene`` of scenarioCompareOrbit: one body on three slide joints
-    (:func:`mjcf_point_mass`), ``extraEoMCall = True``, ``svIntegratorRK4``, gravity via
-    ``gravBodyFactory().addBodiesTo(scene)`` (``mu > 0``), recorded at the body's CoM site.
-
-    Parameters
-    ----------
-    mass : float
-        [kg].
-    inertia_diag : array_like (3,)
-        Principal inertia [kg m^2] (carried by the body, irrelevant to translation).
-    mu : float
-        [m^3/s^2]; 0: no gravity.
-    r_N0, v_N0 : array_like (3,)
-        Initial position [m] and velocity [m/s].
-    dt, n_steps, record_every
-        As in :func:`build_spacecraft`.
+def build_mjscene_point_mass(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _IsolatedRun:
+    """Build the ``MJScene`` of a ``translational_only`` case: one body on three slide
+    joints (:func:`mjcf_point_mass`, the hub's mass and principal inertia),
+    ``extraEoMCall = True``, ``svIntegratorRK4``, gravity via
+    ``gravBodyFactory().addBodiesTo(scene)`` when the case has it, recorded at the body's
+    CoM site. Parameters are those of :func:`build_spacecraft`.
     """
-    grid = _grid(dt, n_steps, record_every)
-    mu = _mu(mu)
-    r0 = _vec("r_N0", r_N0)
-    v0 = _vec("v_N0", v_N0)
-    xml = mjcf_point_mass(mass, inertia_diag)
+    time_grid = grid
+    grid = _case_grid(case, time_grid)
+    mu = case.mu
+    r0, v0 = case.initial.r_CN_N, case.initial.v_CN_N
+    hub = case.spacecraft.hub
+    xml = mjcf_point_mass(hub.mass, np.diag(hub.inertia_Bc_B))
     if not mjscene_in_process():
-        args = (mass, inertia_diag, mu, r_N0, v_N0, dt, n_steps, record_every)
-        return _IsolatedRun(
-            "basilisk_mjscene", grid.stop_ns, "build_mjscene_point_mass", args, info={"mjcf": xml, "isolated": True}
-        )
-    mujoco, _ = _mujoco_modules()
+        return _IsolatedRun("basilisk_mjscene", grid.stop_ns, "build_mjscene_point_mass", (case, time_grid),
+                            info={"mjcf": xml, "isolated": True})
+    bsk_mujoco, _ = _mujoco_modules()
 
     sim = _new_sim(grid)
-    scene = mujoco.MJScene(xml)
+    scene = bsk_mujoco.MJScene(xml)
     scene.ModelTag = "mjscenePointMass"
     scene.extraEoMCall = True
     sim.AddModelToTask(_TASK, scene, 1)
     integrator = svIntegrators.svIntegratorRK4(scene)
     scene.setIntegrator(integrator)
-    sat = scene.getBody("sat")
-    h: dict[str, Any] = dict(scene=scene, integrator=integrator, sat=sat)
+    body = scene.getBody(POINT_MASS_BODY)
+    h: dict[str, Any] = dict(scene=scene, integrator=integrator, body=body)
     if mu > 0:
         grav_factory, earth = _earth(mu)
         h.update(grav_factory=grav_factory, earth=earth, gravity=grav_factory.addBodiesTo(scene))
-    ch = _channel(sim, sat.getCenterOfMass().stateOutMsg, grid, 0)
+    ch = _channel(sim, body.getCenterOfMass().stateOutMsg, grid, 0)
     h["channels"] = (ch,)
     sim.InitializeSimulation()
-    sat.setPosition([float(x) for x in r0])
-    sat.setVelocity([float(x) for x in v0])
+    body.setPosition([float(x) for x in r0])
+    body.setVelocity([float(x) for x in v0])
 
     def collect_one(run: BasiliskRun, final: bool) -> Trajectory:
         t_ns = ch.times(run.stop_ns, final)
@@ -1015,17 +897,8 @@ def build_mjscene_point_mass(
     return BasiliskRun("basilisk_mjscene", sim, grid.stop_ns, h, collect, info={"dt_ns": grid.dt_ns, "mjcf": xml})
 
 
-def run_mjscene_point_mass(
-    mass: float,
-    inertia_diag,
-    mu: float,
-    r_N0,
-    v_N0,
-    dt: float,
-    n_steps: int,
-    record_every: int,
-) -> Trajectory:
-    """Propagate the scenarioCompareOrbit point mass with ``MJScene`` and return the
+def run_mjscene_point_mass(case: Case, grid: TimeGrid | None = None) -> Trajectory:
+    """Propagate a ``translational_only`` case with ``MJScene`` and return the
     :class:`Trajectory` (``engine="basilisk_mjscene"``, no attitude); see
     :func:`build_mjscene_point_mass`."""
-    return build_mjscene_point_mass(mass, inertia_diag, mu, r_N0, v_N0, dt, n_steps, record_every).execute()
+    return build_mjscene_point_mass(case, grid).execute()
