@@ -506,10 +506,11 @@ def test_engine_kernels_rkf78_agree_with_fine_rk4(engine_name):
     RK4 at 2 ms. Bound (relative to max(|y_i|, 1)): the adaptive accumulation as in the
     Kepler test, 10 N_accepted tol, plus RK4's own error, bounded by its difference to
     RK4 at 4 ms (measured: BSM 3e-10 against 1.2e-8, MuJoCo 2.4e-9 against 6e-8)."""
+    from dyncompare.runner import build_engine
     from dyncompare.scenarios import compare_orbit_multibody as om
 
-    build = om.build_bsm if engine_name == "bsm" else om.build_mujoco
-    engine = build(True, n_orbits=0.004, record_dt=1.0).engine
+    case = om.cases(om.validate_parameters(n_orbits=0.004, record_dt=1.0))["extended"]
+    engine = build_engine(case, engine_name)
     rhs, post, args = engine.kernels(True)
     y0 = engine.initial_state()
     post(y0, args)

@@ -22,10 +22,10 @@ pytest.importorskip("Basilisk", reason="Basilisk reference tests need bsk==2.12.
 
 from Basilisk.simulation import svIntegrators  # noqa: E402
 
-from dyncompare.engines.base import tick_step  # noqa: E402
 from dyncompare.integrator import propagate_adaptive, propagate_fixed_step  # noqa: E402
 from dyncompare.jit import JIT_ENABLED  # noqa: E402
 from dyncompare.reference import basilisk as B  # noqa: E402
+from dyncompare.runner import build_engine  # noqa: E402
 from dyncompare.scenarios import compare_orbit_multibody as om  # noqa: E402
 from dyncompare.scenarios import compare_rw_panels as rw  # noqa: E402
 
@@ -50,9 +50,8 @@ def bsm_norm_groups(names: list[str]) -> np.ndarray:
     return np.array(bounds)
 
 
-def basilisk_final(engine, dt, n, integrator=None, tol=None):
-    run = B.build_spacecraft(engine.spacecraft, engine.mu, engine.r_CN_N0, engine.v_CN_N0, engine.omega0_BN_B, dt,
-                             n, 0)
+def basilisk_final(case, integrator=None, tol=None):
+    run = B.build_spacecraft(case, case.grid.unrecorded())
     if integrator is not None:
         sco = run.handles["spacecraft"]
         integ = BASILISK_INTEGRATORS[integrator](sco)
@@ -63,22 +62,30 @@ def basilisk_final(engine, dt, n, integrator=None, tol=None):
     return run.execute().final
 
 
-def ours_final(engine, dt, n, integrator, tol, **kw):
+def _start(engine):
     rhs, post, args = engine.kernels(True)
+    assert engine.pre_step_kernel(True) is None  # constant inputs in these cases
     y0 = engine.initial_state()
     post(y0, args)
-    _, _, y, switches, _ = propagate_adaptive(integrator, rhs, None, post, y0, tick_step(dt), n, 0, args, rel_tol=tol,
+    return rhs, post, args, y0
+
+
+def ours_final(case, integrator, tol, **kw):
+    engine = build_engine(case, "bsm")
+    rhs, post, args, y0 = _start(engine)
+    g = case.grid
+    _, _, y, switches, _ = propagate_adaptive(integrator, rhs, None, post, y0, g.h, g.n_steps, 0, args, rel_tol=tol,
                                               abs_tol=tol, norm_groups=bsm_norm_groups(engine.state_names()),
                                               compiled=True, progress=False, **kw)
-    return engine.outputs(np.array([n * tick_step(dt)]), y[None, :], switches)
+    return engine.outputs(np.array([g.n_steps * g.h]), y[None, :], switches)
 
 
-def ours_rk4_final(engine, dt, n):
-    rhs, post, args = engine.kernels(True)
-    y0 = engine.initial_state()
-    post(y0, args)
-    _, _, y, switches = propagate_fixed_step(rhs, post, y0, tick_step(dt), n, 0, args, compiled=True, progress=False)
-    return engine.outputs(np.array([n * tick_step(dt)]), y[None, :], switches)
+def ours_rk4_final(case):
+    engine = build_engine(case, "bsm")
+    rhs, post, args, y0 = _start(engine)
+    g = case.grid
+    _, _, y, switches = propagate_fixed_step(rhs, post, y0, g.h, g.n_steps, 0, args, compiled=True, progress=False)
+    return engine.outputs(np.array([g.n_steps * g.h]), y[None, :], switches)
 
 
 def omega_difference(a, b) -> float:
@@ -87,24 +94,23 @@ def omega_difference(a, b) -> float:
 
 CASES = {
     # free floating, 30 s of 0.5 s macro steps (Basilisk's Pareto RwPanels setting)
-    "rwpanels": lambda: rw.build_bsm(tf=30.0, dt=0.5, record_dt=30.0),
-    # in orbit (gravity, and Basilisk's gravity bookkeeping states), 300 s
-    "orbit": lambda: om.build_bsm(True, n_orbits=300.0 / 5800.0, dt=0.5, record_dt=0.5),
+    "rwpanels": lambda: rw.cases(rw.validate_parameters(tf=30.0, dt=0.5, record_dt=30.0))["main"],
+    # in orbit (gravity, and Basilisk's gravity bookkeeping states), ~300 s
+    "orbit": lambda: om.cases(om.validate_parameters(n_orbits=300.0 / 5800.0, dt=0.5, record_dt=0.5))["extended"],
 }
 
 
 @pytest.mark.parametrize("case", list(CASES))
 @pytest.mark.parametrize("integrator, tol", [("rkf45", 1e-8), ("rkf78", 1e-10)])
 def test_adaptive_runs_agree_with_basilisk_to_the_engines_round_off(case, integrator, tol):
-    run = CASES[case]()
-    engine, dt, n = run.engine, run.dt, run.n_steps
-    floor = omega_difference(ours_rk4_final(engine, dt, n), basilisk_final(engine, dt, n))  # the kernels' round-off
-    theirs = basilisk_final(engine, dt, n, integrator, tol)
-    ours = ours_final(engine, dt, n, integrator, tol)
+    c = CASES[case]()
+    floor = omega_difference(ours_rk4_final(c), basilisk_final(c))  # the kernels' round-off
+    theirs = basilisk_final(c, integrator, tol)
+    ours = ours_final(c, integrator, tol)
     # 20x the RK4 floor (the adaptive runs take 5-30x more derivative evaluations) + 1e-16
     assert omega_difference(ours, theirs) < 20.0 * floor + 1e-16, (omega_difference(ours, theirs), floor)
     # controls: a different step sequence is visible far above that
-    other_tol = ours_final(engine, dt, n, integrator, 2.0 * tol)
-    extrapolated = ours_final(engine, dt, n, integrator, tol, extrapolate=True)
+    other_tol = ours_final(c, integrator, 2.0 * tol)
+    extrapolated = ours_final(c, integrator, tol, extrapolate=True)
     assert omega_difference(other_tol, theirs) > 50.0 * (20.0 * floor + 1e-16)
     assert omega_difference(extrapolated, theirs) > 50.0 * (20.0 * floor + 1e-16)

@@ -51,17 +51,37 @@ def old_rk4_step(rhs, post_step, t, y, h, args, work):
 # ------------------------------------------------------------------ the engines' kernels
 
 
+def _scheduled(case):
+    """The case with wheel and hinge torques that switch inside steps (the input latch runs)."""
+    import dataclasses
+
+    from dyncompare.case.inputs import Inputs
+
+    n_w, n_p = len(case.spacecraft.wheels), len(case.spacecraft.panels)
+    inputs = Inputs.build(n_w, n_p, wheel_torque={"t": [0.0, 0.33], "values": [[0.01] * n_w, [-0.02] * n_w]},
+                          hinge_torque={"t": [0.0, 0.51], "values": [[0.0] * n_p, [0.5] * n_p]})
+    return dataclasses.replace(case, inputs=inputs)
+
+
 def _engines():
+    from dyncompare.runner import build_engine
     from dyncompare.scenarios import compare_orbit_multibody as om
     from dyncompare.scenarios import compare_rw_panels as rw
 
-    quick = dict(n_orbits=0.001, record_dt=1.0)
+    def orbit(regime):
+        return om.cases(om.validate_parameters(n_orbits=0.001, record_dt=1.0))[regime]
+
+    def free():
+        return rw.cases(rw.validate_parameters(tf=1.0))["main"]
+
     return {
-        "bsm-orbit-extended": lambda: om.build_bsm(True, **quick).engine,
-        "bsm-orbit-compact": lambda: om.build_bsm(False, **quick).engine,
-        "bsm-rwpanels": lambda: rw.build_bsm(tf=1.0).engine,
-        "mujoco-orbit-extended": lambda: om.build_mujoco(True, **quick).engine,
-        "mujoco-rwpanels": lambda: rw.build_mujoco(tf=1.0).engine,
+        "bsm-orbit-extended": lambda: build_engine(orbit("extended"), "bsm"),
+        "bsm-orbit-compact": lambda: build_engine(orbit("compact"), "bsm"),
+        "bsm-rwpanels": lambda: build_engine(free(), "bsm"),
+        "bsm-rwpanels-scheduled": lambda: build_engine(_scheduled(free()), "bsm"),
+        "mujoco-orbit-extended": lambda: build_engine(orbit("extended"), "mujoco"),
+        "mujoco-rwpanels": lambda: build_engine(free(), "mujoco"),
+        "mujoco-rwpanels-scheduled": lambda: build_engine(_scheduled(free()), "mujoco"),
     }
 
 
@@ -89,7 +109,10 @@ def test_rk4_is_bit_identical_to_the_former_step_on_the_engine_kernels(name):
     n = engine.initial_state().size
     work_old, work_new = np.empty((5, n)), np.empty((5, n))
     a, c, w = RK4.a_array, RK4.c_array, RK4.weights()
+    pre = engine.pre_step_kernel(True)
     for y, h, t in _random_states(engine, rng, 60):
+        if pre is not None:
+            pre(t, y, args)
         y_old, y_new, y_ref = y.copy(), y.copy(), y.copy()
         r_old = old_rk4_step(rhs, post, t, y_old, h, args, work_old)
         r_new = rk4_step(rhs, post, t, y_new, h, args, work_new)  # the generated step
@@ -103,17 +126,22 @@ def test_rk4_is_bit_identical_to_the_former_step_on_the_engine_kernels(name):
 @needs_jit
 @pytest.mark.parametrize("name", list(ENGINES))
 def test_propagate_fixed_step_is_bit_identical_to_the_former_loop(name):
-    """300 steps with records, default scheme and hooks, against the former step."""
+    """300 steps with records, default scheme (and the engine's input latch when its inputs
+    are scheduled, called before the former step), against the former step."""
     engine = ENGINES[name]()
     rhs, post, args = engine.kernels(True)
     y0 = engine.initial_state()
     post(y0, args)
-    h = 0.1
-    t, states, final, total = propagate_fixed_step(rhs, post, y0, h, 300, 7, args, compiled=True, progress=False)
+    pre = engine.pre_step_kernel(True)
+    h = 0.01  # switches of the scheduled inputs fall inside steps
+    t, states, final, total = propagate_fixed_step(rhs, post, y0, h, 300, 7, args, compiled=True, progress=False,
+                                                   pre_step=pre)
     y = y0.copy()
     work = np.empty((5, y.size))
     expected, switches = [y.copy()], 0
     for k in range(300):
+        if pre is not None:
+            pre(k * h, y, args)
         switches += old_rk4_step(rhs, post, k * h, y, h, args, work)
         if (k + 1) % 7 == 0:
             expected.append(y.copy())
@@ -126,6 +154,7 @@ def test_reference_path_step_is_bit_identical_to_the_former_step(name):
     """Interpreted: ``rk_step.py_func`` with the engines' Python kernels."""
     engine = ENGINES[name]()
     rhs, post, args = engine.kernels(False)
+    assert engine.pre_step_kernel(False) is None
     rng = np.random.default_rng(7)
     n = engine.initial_state().size
     for y, h, t in _random_states(engine, rng, 8):
