@@ -520,9 +520,15 @@ def test_blow_up_is_reported_at_the_same_step_by_both_paths(engine_name):
 
 
 def point_mass_at_the_centre() -> Case:
-    """A point mass at rest at the attracting centre of the Earth's field."""
-    return Case(Spacecraft(Hub(750.0, np.diag([900.0, 800.0, 600.0]))), InitialState(np.zeros(3), np.zeros(3)),
-                STABLE_GRID, as_gravity(MU_EARTH), translational_only=True)
+    """A point mass at rest at the attracting centre of the Earth's field. A Case refuses
+    that state (test_case.py), so a valid case is forced past its checks here: the engines'
+    own guard against a non-finite state is what this section tests."""
+    r0 = np.array([7000.0e3, 0.0, 0.0])
+    v0 = np.array([0.0, np.sqrt(MU_EARTH / 7000.0e3), 0.0])
+    case = Case(Spacecraft(Hub(750.0, np.diag([900.0, 800.0, 600.0]))), InitialState(r0, v0), STABLE_GRID,
+                as_gravity(MU_EARTH), translational_only=True)
+    object.__setattr__(case, "initial", InitialState(np.zeros(3), np.zeros(3)))
+    return case
 
 
 POINT_MASS = {

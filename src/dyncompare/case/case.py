@@ -73,7 +73,18 @@ class Case:
     inputs : Inputs
         Motor torques, hinge torques, external force and torque (zero by default).
     integrator : str
-        Scheme name (``"rk4"``).
+        Scheme name (``euler``, ``rk2``, ``rk4``, ``rkf45``, ``rkf78``; see
+        :data:`dyncompare.integrator.SCHEMES`). The adaptive pairs take macro steps of
+        ``grid.dt`` with Basilisk's semantics.
+    tol : float or None
+        ``rel_tol = abs_tol`` of an adaptive scheme (required for one, refused otherwise).
+    error_norm : str
+        Adaptive error grouping: ``"basilisk"`` (each engine groups as Basilisk's engine of
+        the same formulation does: the BSM one norm per registered state, MJScene one per
+        component) or ``"components"`` (one norm per component on both engines).
+    extrapolate : bool
+        Propagate the higher-order solution of an adaptive pair (local extrapolation)
+        instead of Basilisk's lower-order one.
     translational_only : bool
         A point mass: the BSM hub in translation-only mode (state ``r_BN_N, v_BN_N``) and
         the MuJoCo body on three slide joints; requires a bare hub with its CoM at B.
@@ -91,6 +102,9 @@ class Case:
     gravity: PointMassGravity | None = None
     inputs: Inputs | None = None
     integrator: str = "rk4"
+    tol: float | None = None
+    error_norm: str = "basilisk"
+    extrapolate: bool = False
     translational_only: bool = False
     engines: tuple[str, ...] = ("bsm", "mujoco")
     budget: Budget = field(default_factory=Budget)
@@ -123,8 +137,17 @@ class Case:
         if inp.wheel_torque.size != n_w or inp.hinge_torque.size != n_p or inp.wheel_torque_max.shape != (n_w,):
             raise ValueError(f"inputs are for {inp.wheel_torque.size} wheels and {inp.hinge_torque.size} panels; the "
                              f"spacecraft has {n_w} wheels and {n_p} panels")
-        if self.integrator != "rk4":
-            raise ValueError(f"integrator = {self.integrator!r} is invalid: expected 'rk4'")
+        from ..integrator import scheme  # noqa: PLC0415
+
+        adaptive = scheme(self.integrator).b_hat is not None
+        if adaptive:
+            if self.tol is None or isinstance(self.tol, bool) or not (math.isfinite(self.tol) and self.tol > 0):
+                raise ValueError(f"tol = {self.tol!r} is invalid: the adaptive scheme {self.integrator!r} needs a "
+                                 "finite tolerance > 0")
+        elif self.tol is not None:
+            raise ValueError(f"tol = {self.tol!r} is invalid: the fixed-step scheme {self.integrator!r} takes none")
+        if self.error_norm not in ("basilisk", "components"):
+            raise ValueError(f"error_norm = {self.error_norm!r} is invalid: expected 'basilisk' or 'components'")
         unknown = [e for e in self.engines if e not in ENGINE_NAMES]
         if unknown or not self.engines:
             raise ValueError(f"engines = {self.engines!r} is invalid: expected a non-empty subset of {ENGINE_NAMES}")
@@ -136,7 +159,8 @@ class Case:
         from .cost import check_budget, check_stability  # noqa: PLC0415  (cost needs the model builders)
 
         check_budget(self)
-        check_stability(self)
+        if self.integrator == "rk4":  # the stability region of the other schemes is not modelled here
+            check_stability(self)
 
     # ------------------------------------------------------------------ derived
     @property

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import TimeGrid, tick_step  # noqa: F401  (tick_step re-exported)
-from ..integrator import propagate_fixed_step
+from ..integrator import propagate_adaptive, propagate_fixed_step, scheme
 from ..jit import JIT_ENABLED
 
 
@@ -109,6 +109,11 @@ class Engine(ABC):
         """The input latch called at the start of every step, or None (constant inputs)."""
         return None
 
+    def norm_groups(self) -> np.ndarray:
+        """Boundaries of the adaptive error groups (group g = ``y[b[g]:b[g+1]]``): one per
+        state component, as MJScene does; the BSM overrides it with Basilisk's grouping."""
+        return np.arange(len(self.state_names()) + 1, dtype=np.int64)
+
     def propagate(self, grid: TimeGrid | None = None, compiled: bool | None = None) -> Trajectory:
         """Propagate from the initial state with the shared RK4 and return the outputs.
 
@@ -129,24 +134,28 @@ class Engine(ABC):
         if pre_step is not None:
             pre_step(0.0, y0, args)
         post_step(y0, args)  # the zero-length step at t = 0 (shadow switch / normalization)
-        extra = {} if pre_step is None else {"pre_step": pre_step}
+        case = self.case
+        tableau = scheme(case.integrator)
         start = time.perf_counter()
-        t_s, states, final, switches = propagate_fixed_step(
-            rhs,
-            post_step,
-            y0,
-            h,
-            n_steps,
-            grid.record_every,
-            args,
-            compiled=compiled,
-            state_names=self.state_names(),
-            engine=self.name,
-            **extra,
-        )
+        counts = None
+        if tableau.b_hat is None:
+            extra = {} if pre_step is None else {"pre_step": pre_step}
+            t_s, states, final, switches = propagate_fixed_step(
+                rhs, post_step, y0, h, n_steps, grid.record_every, args, compiled=compiled,
+                state_names=self.state_names(), engine=self.name, scheme=tableau, **extra,
+            )
+        else:
+            groups = self.norm_groups() if case.error_norm == "basilisk" else Engine.norm_groups(self)
+            t_s, states, final, switches, counts = propagate_adaptive(
+                tableau, rhs, pre_step, post_step, y0, h, n_steps, grid.record_every, args, rel_tol=case.tol,
+                abs_tol=case.tol, norm_groups=groups, extrapolate=case.extrapolate, compiled=compiled,
+                state_names=self.state_names(), engine=self.name,
+            )
         runtime = time.perf_counter() - start
         traj = self.outputs(t_s, states, switches)
         traj.runtime_s = runtime
+        if counts is not None:
+            traj.extras["step_counts"] = counts
         traj.final = self.outputs(np.array([n_steps * h]), final[None, :], switches)
         return traj
 

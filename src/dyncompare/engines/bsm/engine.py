@@ -221,6 +221,24 @@ class BsmEngine(Engine):
             return kernel.rhs, kernel.post_step, self.packed()
         return _reference_rhs, _reference_post_step, self
 
+    def norm_groups(self) -> np.ndarray:
+        """Basilisk's adaptive error groups of its ``spacecraft``: one whole-vector norm per
+        registered state (r, v, sigma, omega of the hub; all wheel speeds; each panel's theta
+        and theta_dot; each chain's angles and rates)."""
+        if self.translational_only:
+            return np.array([0, 3, 6], dtype=np.int64)
+        bounds = [0, 3, 6, 9, 12]
+        n_w = self.n_wheels
+        if n_w:
+            bounds.append(12 + n_w)
+        for e in self.effectors[n_w:]:
+            if e.n_states == 2:  # a panel: theta and theta_dot are two states
+                bounds += [e.offset + 1, e.offset + 2]
+            else:  # a chain: its angles, then its rates
+                half = e.n_states // 2
+                bounds += [e.offset + half, e.offset + e.n_states]
+        return np.array(bounds, dtype=np.int64)
+
     def pre_step_kernel(self, compiled: bool):
         """The input latch run at the start of every step, or None when the inputs are constant."""
         if self.case.inputs.is_constant:
