@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any, Mapping
 
+from .book_cells import tag_for_book
 from .paths import REPO_ROOT
 
 KERNEL_NAME = "python3"
@@ -105,4 +106,5 @@ def run_notebook(
         progress_bar=progress_bar,
         log_output=log_output,
     )
+    tag_for_book(output)  # papermill's injected-parameters cell: remove-cell in the book
     return output

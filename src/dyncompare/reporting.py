@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import csv
+import json
+import math
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -40,12 +42,147 @@ def metrics_table(summary: dict[str, Any], columns: list[str] | None = None) -> 
     return markdown_table(["metric"] + columns, rows)
 
 
-def runtime_table(csv_path: Path) -> str:
-    """A runtime CSV as a Markdown table, or a note on how to generate it."""
+def runtime_table(csv_path: Path, *, book: bool = False) -> str:
+    """A runtime CSV as a Markdown table, or a note on how to generate it.
+
+    ``book=True``: the form of the book chapters (:func:`book_runtime_table`: three
+    significant figures, the ratios explained)."""
     csv_path = Path(csv_path)
+    if book:
+        return book_runtime_table(csv_path)
     if not csv_path.exists():
         return (f"*No runtime table yet: `{csv_path.name}` is written by "
                 "`make comparison-runtime-tables` (or `save_timing=True`).*\n")
     with csv_path.open() as fh:
         rows = list(csv.reader(fh))
     return markdown_table(rows[0], rows[1:])
+
+
+# ----------------------------------------------------------------------------- book form
+#: header of a scenario runtime CSV after its first column (the contract of scenarios.md)
+SCENARIO_RUNTIME_HEADER = ["BSM [s]", "MuJoCo [s]", "Speedup (BSM/MuJoCo)"]
+#: the inverse ratio the book shows beside ``Speedup (BSM/MuJoCo)``
+INVERSE_RATIO_HEADER = "MuJoCo/BSM"
+
+SCENARIO_RATIO_NOTE = (
+    "*Speedup (BSM/MuJoCo)* is the CSV's column: the BSM time divided by the MuJoCo time, so below 1 the BSM "
+    "is the faster engine. *MuJoCo/BSM* is its inverse: how many times faster the BSM is (below 1: how much "
+    "slower). Medians of the runtime protocol (propagation alone, recorders off), on the machine that built "
+    "this page."
+)
+BASILISK_RATIO_NOTE = (
+    "*Speedup BSM (Basilisk/ours)* is Basilisk's `spacecraft` time divided by our BSM's, *Speedup MuJoCo "
+    "(MJScene/ours)* `MJScene`'s time divided by our MuJoCo engine's: above 1 ours is the faster one."
+)
+CSV_PRECISION_NOTE = (
+    "Times as the CSV rounds them (four decimals of a second; fewer than three significant figures below "
+    "0.01 s): the JSON with the unrounded medians is not beside it."
+)
+
+
+def significant(value: float, digits: int = 3) -> str:
+    """``value`` with ``digits`` significant figures, in positional notation from 1e-5 to
+    below 1e6 (trailing zeros kept: ``0.0500``), scientific notation outside."""
+    v = float(value)
+    if v == 0.0 or not math.isfinite(v):
+        return f"{v:g}"
+    rounded = float(f"{v:.{digits - 1}e}")
+    exponent = math.floor(math.log10(abs(rounded)))
+    if -5 <= exponent < digits:
+        return f"{rounded:.{digits - 1 - exponent}f}"
+    if digits <= exponent < 6:
+        return f"{rounded:.0f}"
+    return f"{rounded:.{digits - 1}e}"
+
+
+def _read_csv(csv_path: Path) -> tuple[list[str], list[list[str]]]:
+    with csv_path.open(newline="") as fh:
+        rows = list(csv.reader(fh))
+    return rows[0], rows[1:]
+
+
+def _sidecar(csv_path: Path) -> dict | None:
+    """The JSON written beside a runtime CSV (same stem) with the unrounded medians, if any."""
+    path = csv_path.with_suffix(".json")
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) else None
+
+
+def _table(header: list[str], rows: list[list[str]], notes: list[str]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines) + "\n\n" + "\n\n".join(notes) + "\n"
+
+
+def _scenario_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], list[str]]:
+    exact = {}
+    if sidecar is not None:
+        exact = {r.get("case"): r for r in sidecar.get("rows", []) if isinstance(r, dict)}
+    out, notes = [], [SCENARIO_RATIO_NOTE]
+    from_csv = False
+    for case, bsm_txt, mj_txt, _ in rows:
+        r = exact.get(case)
+        if r is not None:
+            bsm_s, mj_s = float(r["bsm_s"]), float(r["mujoco_s"])
+        else:
+            bsm_s, mj_s, from_csv = float(bsm_txt), float(mj_txt), True
+        ratio = bsm_s / mj_s if mj_s > 0 else math.inf
+        inverse = mj_s / bsm_s if bsm_s > 0 else math.inf
+        out.append([case, significant(bsm_s), significant(mj_s), significant(ratio), significant(inverse)])
+    if from_csv:
+        notes.append(CSV_PRECISION_NOTE)
+    return header + [INVERSE_RATIO_HEADER], out, notes
+
+
+def _basilisk_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], list[str]]:
+    cases = (sidecar or {}).get("cases", {})
+    keys = ("bsm_s", "basilisk_bsm_s", "mujoco_s", "basilisk_mjscene_s")
+    out, from_csv = [], False
+    for row in rows:
+        c = cases.get(row[0]) if isinstance(cases, dict) else None
+        if isinstance(c, dict) and all(k in c for k in keys):
+            times = [float(c[k]) for k in keys]
+        else:
+            times, from_csv = [float(x) for x in row[1:5]], True
+        ratios = [times[1] / times[0], times[3] / times[2]]
+        out.append([row[0]] + [significant(v) for v in times + ratios])
+    notes = [BASILISK_RATIO_NOTE] + ([CSV_PRECISION_NOTE] if from_csv else [])
+    return header, out, notes
+
+
+def _number_or_text(text: str) -> str:
+    try:
+        v = float(text)
+    except ValueError:
+        return text
+    return text if text.strip().lstrip("-").isdigit() else significant(v)
+
+
+def book_runtime_table(csv_path: Path) -> str:
+    """A runtime CSV as the book shows it: three significant figures, the ratios explained
+    under the table; or a note on how to generate it.
+
+    * a scenario's ``<scenario>_runtime.csv`` gains the inverse ratio ``MuJoCo/BSM`` beside
+      the contract's ``Speedup (BSM/MuJoCo)`` (BSM time over MuJoCo time);
+    * ``basilisk_runtime.csv`` keeps its columns (Basilisk time over ours);
+    * any other CSV (``scaling_runtime.csv``) has its numbers at three significant figures.
+
+    The times come from the JSON written beside the CSV (same stem) when it holds the
+    unrounded medians, else from the CSV itself (then a note says so). The CSV is not
+    changed.
+    """
+    csv_path = Path(csv_path)
+    if not csv_path.exists():
+        return runtime_table(csv_path)
+    header, rows = _read_csv(csv_path)
+    sidecar = _sidecar(csv_path)
+    if header[1:] == SCENARIO_RUNTIME_HEADER:
+        header, out, notes = _scenario_rows(header, rows, sidecar)
+    elif header[1:5] == ["BSM (ours) [s]", "Basilisk spacecraft [s]", "MuJoCo (ours) [s]", "Basilisk MJScene [s]"]:
+        header, out, notes = _basilisk_rows(header, rows, sidecar)
+    else:
+        out, notes = [[_number_or_text(x) for x in row] for row in rows], []
+    return _table(header, out, notes)

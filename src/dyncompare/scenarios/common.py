@@ -104,6 +104,10 @@ class ScenarioResult:
         The runtime table, when timing was requested.
     files : list of Path
         Files written.
+    runtime_medians : dict or None
+        The unrounded medians of the runtime table (``<scenario>_runtime.json`` beside the
+        CSV, which rounds them to four decimals): ``{"header", "rows": [{"case", "bsm_s",
+        "mujoco_s", "steps", "trials"}]}``.
     """
 
     params: dict
@@ -112,6 +116,7 @@ class ScenarioResult:
     figures: dict = field(default_factory=dict)
     runtime_csv: str | None = None
     files: list[Path] = field(default_factory=list)
+    runtime_medians: dict | None = None
 
 
 def final_state_block(traj: Trajectory, attitude: bool) -> dict[str, Any]:
@@ -144,8 +149,10 @@ def write_results(
     summary: dict | None,
     figures: dict,
     runtime_csv: str | None,
+    runtime_medians: dict | None = None,
 ) -> list[Path]:
-    """Write the scenario's JSON, figures and runtime CSV together (all or nothing)."""
+    """Write the scenario's JSON, figures and runtime CSV (with its unrounded medians)
+    together (all or nothing)."""
     rs = ResultSet(resolve_results_dir(params["results_dir"]))
     if summary is not None:
         rs.add_json(f"{name}.json", summary)
@@ -153,6 +160,8 @@ def write_results(
         rs.add_figure(f"{name}_{fig_name}.svg", fig)
     if runtime_csv is not None:
         rs.add_text(f"{name}_runtime.csv", runtime_csv)
+    if runtime_medians is not None:
+        rs.add_json(f"{name}_runtime.json", runtime_medians)
     return rs.commit()
 
 
@@ -233,9 +242,12 @@ def finish_run(name: str, result: ScenarioResult, save_json: bool, show_plots: b
     p = result.params
     if timing_rows is not None:
         result.runtime_csv = runtime_csv(first_header, [(label, t["bsm_s"], t["mujoco_s"]) for label, t in timing_rows])
+        result.runtime_medians = {"header": first_header, "rows": [
+            {"case": label, "bsm_s": t["bsm_s"], "mujoco_s": t["mujoco_s"], "steps": t["steps"], "trials": t["trials"]}
+            for label, t in timing_rows]}
     if save_json or p["save_timing"]:
         result.files = write_results(name, p, result.summary if save_json else None,
-                                     result.figures if save_json else {}, result.runtime_csv)
+                                     result.figures if save_json else {}, result.runtime_csv, result.runtime_medians)
     if show_plots:
         show_figures(result.figures)
     return result

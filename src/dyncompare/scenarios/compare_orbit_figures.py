@@ -8,6 +8,9 @@ from .. import metrics
 from ..engines import Trajectory
 from ..plotting import LABELS, PALETTE, new_figure, project_style, semilogy_floor
 
+#: second line of the y label of the log-scale differences (semilogy_floor's floor)
+ZEROS = "exact zeros drawn at 1e-18"
+
 
 @project_style()
 def plot_results(bsm: Trajectory, mj: Trajectory, truth: Trajectory) -> dict[str, Any]:
@@ -21,7 +24,7 @@ def plot_results(bsm: Trajectory, mj: Trajectory, truth: Trajectory) -> dict[str
     ax.set_ylabel("inertial y [km]")
     ax.set_aspect("equal")
     ax.set_title("Orbit in the inertial x-y plane")
-    ax.legend(loc="upper right")
+    ax.legend(loc="center")  # inside the orbit, where there is no data
     figs["trajectory"] = fig
 
     fig, ax = new_figure()
@@ -31,17 +34,17 @@ def plot_results(bsm: Trajectory, mj: Trajectory, truth: Trajectory) -> dict[str
     ax.semilogy(t_h, semilogy_floor(metrics.position_difference(mj.r_CN_N, truth.r_CN_N)), "--", color=PALETTE["mujoco"],
                 label=f"{LABELS['mujoco']} vs Kepler")
     ax.set_xlabel("time [h]")
-    ax.set_ylabel("position error [m]")
+    ax.set_ylabel(f"position error [m]\n({ZEROS})")
     ax.set_title("Each engine against the analytic Kepler orbit")
-    ax.legend()
+    ax.legend(loc="lower right")
     figs["accuracy"] = fig
 
     fig, ax = new_figure()
     ax.semilogy(t_h, semilogy_floor(metrics.position_difference(bsm.r_CN_N, mj.r_CN_N)), color=PALETTE["cross"],
                 label=LABELS["cross"])
     ax.set_xlabel("time [h]")
-    ax.set_ylabel("position difference [m]")
+    ax.set_ylabel(f"position difference [m]\n({ZEROS})")
     ax.set_title("BSM against MuJoCo")
-    ax.legend()
+    ax.legend(loc="upper left")
     figs["crossError"] = fig
     return figs

@@ -10,6 +10,9 @@ from .. import metrics
 from ..engines import Trajectory
 from ..plotting import LABELS, PALETTE, new_figure, project_style, semilogy_floor
 
+#: second line of the y label of the log-scale differences (semilogy_floor's floor)
+ZEROS = "exact zeros drawn at 1e-18"
+
 
 @project_style()
 def plot_results(bsm: Trajectory, mj: Trajectory, mj_massless: Trajectory, rw_mass_kg: float, massless_kg: float) -> dict[str, Any]:
@@ -36,10 +39,10 @@ def plot_results(bsm: Trajectory, mj: Trajectory, mj_massless: Trajectory, rw_ma
                       color=PALETTE["cross"], label=f"{LABELS['cross']}, {name}")
     ax.set_ylabel("hinge angle [deg]")
     ax.set_title("Panel hinge angles (spring-damper)")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper right")
     ax_d.set_xlabel("time [s]")
-    ax_d.set_ylabel("hinge angle difference [rad]")
-    ax_d.legend(fontsize=8)
+    ax_d.set_ylabel(f"hinge angle difference [rad]\n({ZEROS})")
+    ax_d.legend(fontsize=8, loc="lower right")
     figs["panels"] = fig
 
     fig, ax = new_figure()
@@ -49,8 +52,8 @@ def plot_results(bsm: Trajectory, mj: Trajectory, mj_massless: Trajectory, rw_ma
                 color=PALETTE["cross"], alpha=0.7,
                 label=f"{LABELS['cross']}, MuJoCo wheels of {massless_kg:g} kg")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("hub attitude difference [rad]")
+    ax.set_ylabel(f"hub attitude difference [rad]\n({ZEROS})")
     ax.set_title("BSM against MuJoCo: hub attitude")
-    ax.legend()
+    ax.legend(loc="lower right")
     figs["attError"] = fig
     return figs

@@ -627,14 +627,20 @@ def _axes(n: int):
     return fig, list(axes[0])
 
 
-def _finish_axes(ax, case: str, xlabel: str) -> None:
+def _finish_axes(ax, case: str, xlabel: str, legend_outside: bool) -> None:
+    """Labels, title and the legend: in the lower right corner, which the error-against-step
+    curves cannot reach (the error grows with the step), or, for the error against the
+    measured cost (noisy, so no corner is safe), below the axes."""
     from matplotlib.ticker import NullFormatter
 
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ERROR_LABELS[case])
     ax.set_title(CASE_TITLES[case], fontsize=10)
-    ax.legend(fontsize=7, loc="best")
+    if legend_outside:
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
+    else:
+        ax.legend(fontsize=7, loc="lower right")
 
 
 def _curve(ax, e: dict[str, Any], x: list[float], engine: str) -> None:
@@ -658,7 +664,7 @@ def plot_results(summary: dict[str, Any]) -> dict[str, Any]:
     for ax, (case, block) in zip(axes, cases.items()):
         for engine, e in block["engines"].items():
             _curve(ax, e, e["runtime"], engine)
-        _finish_axes(ax, case, "propagation time [s] (recorders off)")
+        _finish_axes(ax, case, "propagation time [s] (recorders off)", legend_outside=True)
     fig.suptitle("Work-precision: error against cost (the same RK4 drives both engines)")
     figs["workPrecision"] = fig
 
@@ -675,7 +681,7 @@ def plot_results(summary: dict[str, Any]) -> dict[str, Any]:
                                 f"slope {e['fitted_slope']:.2f}")
             if e["roundoff_dt"] is not None:
                 ax.axvspan(dmin / 1.3, e["roundoff_dt"] * 1.15, color=st["color"], alpha=0.08, lw=0)
-        _finish_axes(ax, case, "RK4 step dt [s]")
+        _finish_axes(ax, case, "RK4 step dt [s]", legend_outside=False)
     fig.suptitle("Error against step: slope 4, until round-off takes over (shaded)")
     figs["errorVsDt"] = fig
     return figs
