@@ -123,15 +123,18 @@ def _scenario_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], l
         exact = {r.get("case"): r for r in sidecar.get("rows", []) if isinstance(r, dict)}
     out, notes = [], [SCENARIO_RATIO_NOTE]
     from_csv = False
-    for case, bsm_txt, mj_txt, _ in rows:
+    for case, bsm_txt, mj_txt, ratio_txt in rows:
         r = exact.get(case)
         if r is not None:
             bsm_s, mj_s = float(r["bsm_s"]), float(r["mujoco_s"])
-        else:
-            bsm_s, mj_s, from_csv = float(bsm_txt), float(mj_txt), True
-        ratio = bsm_s / mj_s if mj_s > 0 else math.inf
-        inverse = mj_s / bsm_s if bsm_s > 0 else math.inf
-        out.append([case, significant(bsm_s), significant(mj_s), significant(ratio), significant(inverse)])
+            ratio = bsm_s / mj_s if mj_s > 0 else math.inf
+            inverse = mj_s / bsm_s if bsm_s > 0 else math.inf
+            out.append([case, significant(bsm_s), significant(mj_s), significant(ratio), significant(inverse)])
+        else:  # the CSV's own digits, no more (its rounding may leave one significant figure)
+            from_csv = True
+            bsm_s, mj_s = float(bsm_txt), float(mj_txt)
+            inverse = significant(mj_s / bsm_s, 2) if bsm_s > 0 else "-"
+            out.append([case, bsm_txt, mj_txt, ratio_txt, inverse])
     if from_csv:
         notes.append(CSV_PRECISION_NOTE)
     return header + [INVERSE_RATIO_HEADER], out, notes
@@ -145,10 +148,11 @@ def _basilisk_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], l
         c = cases.get(row[0]) if isinstance(cases, dict) else None
         if isinstance(c, dict) and all(k in c for k in keys):
             times = [float(c[k]) for k in keys]
-        else:
-            times, from_csv = [float(x) for x in row[1:5]], True
-        ratios = [times[1] / times[0], times[3] / times[2]]
-        out.append([row[0]] + [significant(v) for v in times + ratios])
+            ratios = [times[1] / times[0], times[3] / times[2]]
+            out.append([row[0]] + [significant(v) for v in times + ratios])
+        else:  # the CSV's own digits
+            from_csv = True
+            out.append(list(row))
     notes = [BASILISK_RATIO_NOTE] + ([CSV_PRECISION_NOTE] if from_csv else [])
     return header, out, notes
 
