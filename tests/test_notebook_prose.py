@@ -57,6 +57,7 @@ ALLOWED: dict[str, list[tuple[str, str]]] = {
         (r"\cdot 10^{-9}", "constant: nanoseconds to seconds"),
         (r"|\boldsymbol v|^2", "exponent: the bias force is quadratic in the velocity"),
         ("below 1 passes", "constant: a difference/tolerance ratio of one is the tolerance"),
+        ("drawn at 1e-18", "constant: the floor dyncompare.plotting.semilogy_floor draws exact zeros at"),
     ],
     "sweepOrbitDt": [
         (r"\mathrm{d}t^4", "exponent: RK4's global error is of order dt^4"),
