@@ -13,6 +13,7 @@ Needs PyPI ``bsk==2.12.1`` (``pip install -e .[basilisk]``); skipped otherwise.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 
 import numpy as np
@@ -24,7 +25,8 @@ from dyncompare import metrics  # noqa: E402
 from dyncompare.engines.mujoco import capi  # noqa: E402,F401  (our libmujoco loaded first, RTLD_LOCAL)
 from dyncompare.reference import basilisk as B  # noqa: E402
 from dyncompare.reference import validation as V  # noqa: E402
-from dyncompare.scenarios import compare_orbit, compare_orbit_multibody  # noqa: E402
+from dyncompare.runner import run_case  # noqa: E402
+from dyncompare.scenarios import compare_orbit, compare_orbit_multibody, compare_torque  # noqa: E402
 
 pytestmark = pytest.mark.basilisk
 
@@ -46,6 +48,12 @@ def _run(scenario, regime, **overrides):
     return V.run_case(scenario, regime, horizon_s=HORIZON[scenario], **overrides)
 
 
+def _default_case(scenario, regime):
+    """The scenario's default case of ``regime`` (the case our engines and Basilisk's run)."""
+    module = V._module(scenario)
+    return module.cases(module.validate_parameters())[regime]
+
+
 def _assert_passes(res):
     failures = V.check_tolerances(res)
     assert not failures, "\n".join(failures)
@@ -64,14 +72,11 @@ def test_mjscene_runs_in_process_after_our_engines():
         pytest.skip("DYNCOMPARE_BASILISK_ISOLATE=1 forces the worker subprocess")
     assert not B._libmujoco_in_global_scope()
     assert B.mjscene_in_process(), B._MJ_UNAVAILABLE
-    p = V.horizon_overrides("scenarioCompareOrbitMultibody", 200.0)
-    ours = compare_orbit_multibody.build_mujoco(True, **p)
-    before = ours.execute()
-    e = ours.engine
-    args = (e.sc, e.layout.mu, e.r_CN_N0, e.v_CN_N0, e.omega0_B, ours.dt, ours.n_steps, ours.record_every)
-    here = B.run_mjscene(*args)
-    after = compare_orbit_multibody.build_mujoco(True, **p).execute()
-    there = B._run_in_worker("build_mjscene", args, {})
+    case = V.with_horizon(_default_case("scenarioCompareOrbitMultibody", "extended"), 200.0)
+    before = run_case(case, ["mujoco"])["mujoco"]
+    here = B.run_mjscene(case)
+    after = run_case(case, ["mujoco"])["mujoco"]
+    there = B._run_in_worker("build_mjscene", (case, None), {})
     for name in ("t_s", "r_CN_N", "v_CN_N", "sigma_BN", "omega_BN_B", "wheel_speeds", "panel_theta"):
         np.testing.assert_array_equal(getattr(here, name), getattr(there, name))
         np.testing.assert_array_equal(getattr(before, name), getattr(after, name))
@@ -130,11 +135,12 @@ def test_measured_floor_is_basilisks_own(default_results):
     inside it (compact, 600 s)."""
     res = default_results[("scenarioCompareOrbitMultibody", "compact")]
     ours_floor = res.mujoco_floor[: res.n_grid]
-    e = compare_orbit_multibody.build_mujoco(False, **res.params).engine
-    w = np.array(e.omega0_B)
+    case = V.with_horizon(compare_orbit_multibody.cases(res.params)["compact"], 600.0)
+    assert case.grid.n_steps == res.n_steps and case.grid.record_every == res.record_every
+    w = np.array(case.initial.omega_BN_B)
     w[0] = np.nextafter(w[0], np.inf)
     mjs = res.trajectories["basilisk_mjscene"]
-    mjs2 = B.run_mjscene(e.sc, e.layout.mu, e.r_CN_N0, e.v_CN_N0, w, res.dt, res.n_steps, res.record_every)
+    mjs2 = B.run_mjscene(case.replace(initial=dataclasses.replace(case.initial, omega_BN_B=w)))
     spread = metrics.attitude_difference(mjs.sigma_BN[: res.n_grid], mjs2.sigma_BN).max()
     ours = res.metrics()["mujoco_vs_mjscene"]["attitude_rad"]
     assert 1e-7 < spread < 1e-4 and 1e-7 < ours_floor.max() < 1e-4
@@ -214,32 +220,33 @@ def test_extended_full_orbit_side_by_side():
 
 def test_step_convention_explains_the_30s_residual():
     """Basilisk steps with h = dt_ns * 1e-9: for dt = 30 s that is 30.000000000000004, one
-    ulp off 30. Our runs use the same convention (engines.base.tick_step), and with it our
-    BSM is bit-identical to Basilisk's; stepping with h = 30 exactly leaves ~1e-7 m."""
-    from dyncompare.engines.base import tick_step
+    ulp off 30. Our runs use the same convention (the case's TimeGrid.h, applied by the
+    runner), and with it our BSM is bit-identical to Basilisk's; stepping with h = 30
+    exactly leaves ~1e-7 m."""
+    from dyncompare.case import tick_step
+    from dyncompare.integrator import propagate_fixed_step
+    from dyncompare.runner import build_engine, plan
 
     assert tick_step(30.0) == 30.000000000000004 and tick_step(10.0) == 10.0
-    run = compare_orbit.build_bsm(dt=30.0, n_orbits=0.5)
-    e = run.engine
-    bsk = B.run_spacecraft(e.spacecraft, e.mu, e.r_CN_N0, e.v_CN_N0, e.omega0_BN_B, run.dt, run.n_steps,
-                           run.record_every, translational_only=True)
-    ours = run.execute()
-    exact_h = e.propagate(30.0, run.n_steps, run.record_every)
+    case = compare_orbit.cases(compare_orbit.validate_parameters(dt=30.0, n_orbits=0.5))["main"]
+    assert case.grid.h == 30.000000000000004
+    bsk = plan(case, "basilisk_bsm").execute()
+    ours = plan(case, "bsm").execute()
+    engine = build_engine(case, "bsm")
+    rhs, post, args = engine.kernels(True)
+    g = case.grid
+    _, states, _, _ = propagate_fixed_step(rhs, post, engine.initial_state(), 30.0, g.n_steps, g.record_every, args,
+                                           compiled=True)
     np.testing.assert_array_equal(ours.r_CN_N, bsk.r_CN_N)
-    assert 0 < np.abs(exact_h.r_CN_N - bsk.r_CN_N).max() < 1e-6
+    assert 0 < np.abs(states[:, 0:3] - bsk.r_CN_N).max() < 1e-6
 
 
-def test_same_description_is_required():
-    b = compare_orbit_multibody.build_bsm(True, n_orbits=0.02)
-    m = compare_orbit_multibody.build_mujoco(True, n_orbits=0.02, panel_k=151.0)
-    with pytest.raises(ValueError, match="different spacecraft"):
-        V.basilisk_runs(b, m)
-    m = compare_orbit_multibody.build_mujoco(True, n_orbits=0.02, omega0_B=[0.0, 0.0, 0.0])
-    with pytest.raises(ValueError, match="different states"):
-        V.basilisk_runs(b, m)
-    m = compare_orbit_multibody.build_mujoco(True, n_orbits=0.03)
-    with pytest.raises(ValueError, match="grids"):
-        V.basilisk_runs(b, m)
+def test_all_four_engines_come_from_one_case():
+    """Basilisk's runs are the runner's engines of the very case ours run: same grid."""
+    case = compare_orbit_multibody.cases(compare_orbit_multibody.validate_parameters(n_orbits=0.02))["extended"]
+    runs = V.basilisk_runs(case)
+    assert runs["bsm"].engine.case is case and runs["mujoco"].engine.case is case
+    assert runs["bsm"].grid == runs["mujoco"].grid == case.grid
 
 
 def test_bad_arguments():
@@ -262,7 +269,8 @@ def test_horizon_overrides_land_on_the_grid():
     assert res.mujoco_floor is None
     res = V.run_case("scenarioCompareOrbit", horizon_s=600.0)
     assert res.tf_s == 600.0 and res.n_grid == 11
-    assert V.horizon_overrides("scenarioCompareTorque", 119.6, record_dt=1.0) == {"tf": 120.0}
+    torque = compare_torque.cases(compare_torque.validate_parameters(record_dt=1.0))["orbiting"]
+    assert V.with_horizon(torque, 119.6).grid.n_steps * torque.grid.dt == pytest.approx(120.0)
 
 
 def test_tables_and_summary(default_results):

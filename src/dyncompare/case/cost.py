@@ -56,6 +56,7 @@ def estimate(case) -> Cost:
     """:class:`Cost` of ``case`` on ``case.engines`` from the measured per-step costs."""
     sc, g = case.spacecraft, case.grid
     n_w, n_p = len(sc.wheels), len(sc.panels)
+    n_p += sum(c.n_segments for c in sc.chains)  # a chain segment costs about what a panel does
     sizes = case.state_size
     per = {}
     memory = 0
@@ -134,36 +135,59 @@ def rk4_step_limit(lam: complex) -> float:
     return lo
 
 
+def periapsis_rate(mu: float, r_N, v_N) -> float:
+    """Angular rate ``v_p / r_p`` of the orbit through ``(r_N, v_N)`` at its periapsis
+    [rad/s]: the fastest rotation of the orbital motion (``sqrt(mu (1 + e) / r_p^3)``)."""
+    r = np.asarray(r_N, float)
+    v = np.asarray(v_N, float)
+    h = np.cross(r, v)
+    e = np.linalg.norm(np.cross(v, h) / mu - r / np.linalg.norm(r))
+    r_p = float(h @ h) / (mu * (1.0 + e))
+    if r_p <= 0.0:  # rectilinear: the fall passes through the centre
+        return math.inf
+    return math.sqrt(mu * (1.0 + e) / r_p**3)
+
+
 def modes(case) -> list[Mode]:
     """Eigenmodes of the hinge springs and dampers, linearized at the initial configuration
     with the system's full mass matrix (MuJoCo's ``mj_fullM`` of the same description),
-    and the hub's rotation at its initial rate (the attitude kinematics, ``lambda = i |omega|``)."""
+    the hub's rotation at its initial rate (the attitude kinematics, ``lambda = i |omega|``)
+    and, in a gravity field, the orbit's rotation at periapsis (:func:`periapsis_rate`)."""
     out = []
+    if case.mu > 0:
+        rate = periapsis_rate(case.mu, case.initial.r_CN_N, case.initial.v_CN_N)
+        out.append(Mode("orbit at periapsis", complex(0.0, rate), rk4_step_limit(complex(0.0, rate))))
     w = float(np.linalg.norm(case.initial.omega_BN_B))
     if w > 0 and not case.translational_only:
         out.append(Mode("hub rotation", complex(0.0, w), rk4_step_limit(complex(0.0, w))))
     sc = case.spacecraft
-    if not sc.panels or not any(p.k > 0 or p.c > 0 for p in sc.panels):
+    if not any(p.k > 0 or p.c > 0 for p in sc.panels) and not sc.chains:
         return out
     import mujoco  # noqa: PLC0415
 
+    from ..engines.mujoco.chain_model import chain_joint_name  # noqa: PLC0415
     from ..engines.mujoco.model import multibody_model, panel_joint_name  # noqa: PLC0415
 
     model = multibody_model(sc)
     data = mujoco.MjData(model)
     for p, th in zip(sc.panels, case.initial.hinge_theta):
         data.qpos[model.jnt_qposadr[model.joint(panel_joint_name(p.name)).id]] = th
+    joints = [(panel_joint_name(p.name), p.name) for p in sc.panels]
+    for ch in sc.chains:
+        for i, th in enumerate(ch.theta0):
+            data.qpos[model.jnt_qposadr[model.joint(chain_joint_name(ch.name, i)).id]] = th
+            joints.append((chain_joint_name(ch.name, i), f"{ch.name} joint {i}"))
     mujoco.mj_forward(model, data)
     M = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, data, M)
     K = np.zeros((model.nv, model.nv))
     C = np.diag(model.dof_damping.copy())
     names = [""] * model.nv
-    for p in sc.panels:
-        j = model.joint(panel_joint_name(p.name)).id
+    for joint, label in joints:
+        j = model.joint(joint).id
         dof = model.jnt_dofadr[j]
         K[dof, dof] = model.jnt_stiffness[j]
-        names[dof] = p.name
+        names[dof] = label
     n = model.nv
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])

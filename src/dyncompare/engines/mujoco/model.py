@@ -9,7 +9,13 @@ Names (kept predictable for the engine and the tests):
 * point mass: body ``"body"``, slide joints ``"x"``, ``"y"``, ``"z"``;
 * multibody: body ``"hub"`` with free joint ``"hub_free"``; one body per wheel named after
   the wheel, hinge joint ``"<wheel>_spin"``, motor actuator ``"<wheel>_motor"``; one body
-  per panel named after the panel, hinge joint ``"<panel>_hinge"``.
+  per panel named after the panel, hinge joint ``"<panel>_hinge"``; per hinged chain the
+  nested bodies ``"<chain>_seg<i>"`` with joints ``"<chain>_hinge<i>"`` (:mod:`.chain_model`).
+
+The specs (:func:`point_mass_spec`, :func:`multibody_spec`) are what the models compile;
+:func:`spec_to_xml` exports one as MJCF text that compiles back to the bit-identical
+model (Basilisk's ``MJScene`` is built from that text, see
+:mod:`dyncompare.reference.basilisk`).
 """
 
 from __future__ import annotations
@@ -18,9 +24,9 @@ import mujoco
 import numpy as np
 
 from ...spacecraft import Spacecraft
+from .chain_model import add_chain
+from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, set_body_inertia  # noqa: F401
 
-HUB_BODY = "hub"
-HUB_JOINT = "hub_free"
 POINT_MASS_BODY = "body"
 POINT_MASS_JOINTS = ("x", "y", "z")
 
@@ -40,79 +46,24 @@ def panel_joint_name(panel_name: str) -> str:
     return f"{panel_name}_hinge"
 
 
-def _full_inertia(inertia: np.ndarray) -> list[float]:
-    """MJCF ``fullinertia`` order ``(Ixx, Iyy, Izz, Ixy, Ixz, Iyz)`` of a 3x3 tensor [kg m^2]."""
-    i = np.asarray(inertia, dtype=float)
-    return [i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]
+def point_mass_spec(mass: float, inertia_diag) -> mujoco.MjSpec:
+    """The uncompiled spec of :func:`point_mass_model` (for inspection, export or extension).
 
-
-def _principal(moments: np.ndarray) -> np.ndarray:
-    """Principal moments with the triangle inequality made exact: the description accepts
-    a tensor within 1e-12 relative of ``I1 + I2 = I3`` (a thin disc, a flat panel), MuJoCo's
-    compiler only an exact one; the largest moment is clamped by at most that tolerance."""
-    m = np.array(moments, dtype=float)
-    order = np.argsort(m)
-    small, mid, big = m[order]
-    if small + mid < big:
-        m[order[2]] = small + mid
-    return m
-
-
-def set_body_inertia(body, inertia: np.ndarray) -> None:
-    """Give a spec body the inertia tensor ``inertia`` (about its CoM, body axes) [kg m^2].
-
-    A diagonal tensor goes in as ``fullinertia``, as the Basilisk scenario scripts write it
-    (as principal moments if it needs the triangle clamp of :func:`_principal`). A general
-    tensor is diagonalised here, in double precision (``numpy.linalg.eigh``), and given as
-    principal moments + inertial frame quaternion: MuJoCo's own compile-time
-    diagonalisation of ``fullinertia`` reproduces a non-principal tensor only to ~1e-7
-    relative, which would be a model difference between the engines.
+    Parameters and checks are those of :func:`point_mass_model`.
     """
-    i = np.asarray(inertia, dtype=float)
-    if np.array_equal(i, np.diag(np.diag(i))):
-        moments = _principal(np.diag(i))
-        if np.array_equal(moments, np.diag(i)):
-            body.fullinertia = _full_inertia(i)
-        else:
-            body.inertia = moments.tolist()
-        return
-    moments, axes = np.linalg.eigh(i)
-    if np.linalg.det(axes) < 0:
-        axes[:, 2] = -axes[:, 2]
-    quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(axes).ravel())  # principal -> body axes
-    body.inertia = _principal(moments).tolist()
-    body.iquat = (quat if quat[0] >= 0 else -quat).tolist()
-
-
-def dcm_to_mujoco_quat(dcm_HB: np.ndarray) -> np.ndarray:
-    """Body-to-parent quaternion ``(w, x, y, z)`` of a child frame H with ``[HB]`` given.
-
-    MuJoCo's ``quat`` rotates child coordinates into parent coordinates, i.e. it is the
-    quaternion of ``[HB]^T`` (``x_B = [HB]^T x_H``). Exact for the axis-aligned DCMs used
-    here (``diag(-1,-1,1)`` gives ``(0, 0, 0, 1)``).
-
-    Parameters
-    ----------
-    dcm_HB : ndarray, shape (3, 3)
-        Proper rotation mapping B components to H components.
-
-    Returns
-    -------
-    ndarray, shape (4,)
-        Unit quaternion with ``w >= 0``.
-    """
-    quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(np.asarray(dcm_HB, float).T).ravel())
-    return quat if quat[0] >= 0 else -quat
-
-
-def _new_spec(model_name: str) -> mujoco.MjSpec:
-    """Spec with gravity zero and contact and constraint disabled (physics.md 7.1)."""
-    spec = mujoco.MjSpec()
-    spec.modelname = model_name
-    spec.option.gravity = [0.0, 0.0, 0.0]
-    spec.option.disableflags = int(mujoco.mjtDisableBit.mjDSBL_CONTACT) | int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
+    inertia_diag = np.asarray(inertia_diag, dtype=float)
+    if not (np.isfinite(mass) and mass > 0):
+        raise ValueError(f"mass must be finite and > 0 [kg], got {mass!r}")
+    if inertia_diag.shape != (3,) or not np.all(np.isfinite(inertia_diag) & (inertia_diag > 0)):
+        raise ValueError(f"inertia_diag must be 3 positive principal moments [kg m^2], got {inertia_diag!r}")
+    spec = _new_spec("point_mass")
+    body = spec.worldbody.add_body(name=POINT_MASS_BODY)
+    body.explicitinertial = True
+    body.mass = float(mass)
+    body.ipos = [0.0, 0.0, 0.0]
+    body.inertia = inertia_diag.tolist()
+    for name, axis in zip(POINT_MASS_JOINTS, np.eye(3)):
+        body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis.tolist())
     return spec
 
 
@@ -131,24 +82,11 @@ def point_mass_model(mass: float, inertia_diag) -> mujoco.MjModel:
     mujoco.MjModel
         ``qpos`` = position [m], ``qvel`` = velocity [m/s] of the body, world axes.
     """
-    inertia_diag = np.asarray(inertia_diag, dtype=float)
-    if not (np.isfinite(mass) and mass > 0):
-        raise ValueError(f"mass must be finite and > 0 [kg], got {mass!r}")
-    if inertia_diag.shape != (3,) or not np.all(inertia_diag > 0):
-        raise ValueError(f"inertia_diag must be 3 positive principal moments [kg m^2], got {inertia_diag!r}")
-    spec = _new_spec("point_mass")
-    body = spec.worldbody.add_body(name=POINT_MASS_BODY)
-    body.explicitinertial = True
-    body.mass = float(mass)
-    body.ipos = [0.0, 0.0, 0.0]
-    body.inertia = inertia_diag.tolist()
-    for name, axis in zip(POINT_MASS_JOINTS, np.eye(3)):
-        body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis.tolist())
-    return spec.compile()
+    return point_mass_spec(mass, inertia_diag).compile()
 
 
 def multibody_spec(sc: Spacecraft) -> mujoco.MjSpec:
-    """The uncompiled spec of :func:`multibody_model` (for inspection or extension)."""
+    """The uncompiled spec of :func:`multibody_model` (for inspection, export or extension)."""
     spec = _new_spec("multibody")
     hub = spec.worldbody.add_body(name=HUB_BODY)
     hub.add_freejoint(name=HUB_JOINT)
@@ -185,6 +123,11 @@ def multibody_spec(sc: Spacecraft) -> mujoco.MjSpec:
             damping=[p.c, 0.0, 0.0],
             springref=0.0,
         )
+
+    if sc.chains:
+
+        for chain in sc.chains:
+            add_chain(hub, chain)
     return spec
 
 
@@ -205,3 +148,96 @@ def multibody_model(sc: Spacecraft) -> mujoco.MjModel:
         Compiled model (names in the module docstring).
     """
     return multibody_spec(sc).compile()
+
+
+# --------------------------------------------------------------------------------------
+# export: MJCF text that compiles back to the same model
+# --------------------------------------------------------------------------------------
+
+#: decimal digits that make every double round-trip through text (``%.17g``)
+_ROUND_TRIP_DIGITS = 17
+
+def model_differences(a: mujoco.MjModel, b: mujoco.MjModel) -> list[str]:
+    """Where two compiled models differ: every numeric array of ``mjModel`` (masses,
+    inertias and their frames, body poses, joints, springs, dampers, actuators, sizes and
+    addresses, ...) compared bitwise (``numpy.array_equal``), and the options ``gravity``,
+    ``disableflags``, ``timestep``, ``integrator``.
+
+    Returns
+    -------
+    list of str
+        One entry per differing item (with its largest absolute difference); [] if none.
+    """
+    out = []
+    for name in dir(a):
+        x = getattr(a, name) if not name.startswith("_") else None
+        if not isinstance(x, np.ndarray) or x.dtype == object:
+            continue
+        y = np.asarray(getattr(b, name))
+        if x.shape != y.shape:
+            out.append(f"{name}: shape {x.shape} vs {y.shape}")
+        elif not np.array_equal(x, y):
+            out.append(f"{name}: max |diff| {np.abs(x.astype(float) - y.astype(float)).max():.3g}")
+    for name in ("gravity", "disableflags", "timestep", "integrator"):
+        if not np.array_equal(getattr(a.opt, name), getattr(b.opt, name)):
+            out.append(f"opt.{name}")
+    return out
+
+
+def _xml_precision_hook():
+    """``(get, set)`` of libmujoco's XML number precision, or None.
+
+    ``MjSpec.to_xml`` prints numbers with 6 significant digits (MuJoCo's default), which
+    rounds e.g. a mass of 537.28190... kg to 537.282 kg. libmujoco exports a thread-local
+    precision setting for its own tests (``_mjPRIVATE__get/set_xml_precision``, int
+    digits in MuJoCo 3.11, src/xml/xml_numeric_format.h); the Python bindings do not
+    expose it, so it is called through ``ctypes`` on the library the bindings already
+    hold (``RTLD_LOCAL``). None if the symbols are missing or the getter does not return
+    a digit count (another signature): then :func:`spec_to_xml` prints MuJoCo's default.
+    """
+    import ctypes
+
+    from .capi import mujoco_library_path
+
+    try:
+        lib = ctypes.CDLL(mujoco_library_path(), mode=ctypes.RTLD_LOCAL)
+        get, set_ = lib._mjPRIVATE__get_xml_precision, lib._mjPRIVATE__set_xml_precision
+    except (OSError, AttributeError):  # pragma: no cover - other MuJoCo builds
+        return None
+    get.restype, get.argtypes = ctypes.c_int, []
+    set_.restype, set_.argtypes = None, [ctypes.c_int]
+    if not 1 <= get() <= _ROUND_TRIP_DIGITS:  # pragma: no cover - a char* format in other versions
+        return None
+    return get, set_
+
+
+def spec_to_xml(spec: mujoco.MjSpec, full_precision: bool = True) -> str:
+    """MJCF text of ``spec`` (``MjSpec.to_xml`` of a copy), every double printed with 17
+    significant digits so that the text compiles back to the bit-identical model.
+
+    ``to_xml`` writes the *compiled* inertial of each body (``fullinertia`` becomes
+    principal moments ``diaginertia`` + ``quat``). With MuJoCo's default 6 digits the
+    text is a different model: measured on randomized spacecraft, up to 3e-4 kg in
+    ``body_mass``, 4e-4 kg m^2 in ``body_inertia``, 5e-7 in ``body_iquat`` / ``body_quat``
+    and 3e-4 N m/rad in ``jnt_stiffness``. With 17 digits every numeric array of the
+    compiled model is bit-identical (:func:`model_differences`; the Basilisk adapter
+    checks it on every export).
+
+    Parameters
+    ----------
+    spec : mujoco.MjSpec
+        Not modified (``to_xml`` compiles; a copy is written).
+    full_precision : bool
+        False: MuJoCo's default 6 digits (for comparison only).
+    """
+    copy = spec.copy()
+    hook = _xml_precision_hook() if full_precision else None
+    if hook is None:
+        return copy.to_xml()
+    get, set_ = hook
+    previous = get()
+    set_(_ROUND_TRIP_DIGITS)
+    try:
+        return copy.to_xml()
+    finally:
+        set_(previous)
