@@ -135,7 +135,8 @@ def plot_scaling(n: np.ndarray, rows: list[dict], engines: list[str], fits: dict
     ax.set_title("Cost per step against the number of panels (free floating)")
     ax.set_xlim(0.0, None)
     ax.set_ylim(0.0, None)
-    ax.legend(loc="upper left", fontsize=8)
+    # below the axes: with Basilisk's engines the curves can start anywhere, no corner is always free
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=8)
     return fig
 
 
