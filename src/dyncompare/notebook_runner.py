@@ -26,6 +26,7 @@ import sys
 from pathlib import Path
 from typing import Any, Mapping
 
+from .book_cells import tag_for_book
 from .paths import REPO_ROOT
 
 KERNEL_NAME = "python3"
@@ -152,4 +153,5 @@ def run_notebook(
         config=Config(KernelManager={"transport_encryption": _transport_encryption()}),
         extra_arguments=_kernel_arguments(),
     )
+    tag_for_book(output)  # papermill's injected-parameters cell: remove-cell in the book
     return output
