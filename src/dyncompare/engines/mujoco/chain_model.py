@@ -20,7 +20,7 @@ import mujoco
 
 from ...spacecraft import Hub
 from ...spacecraft.chain import HingedChain
-from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, set_body_inertia
+from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, frame_values, set_body_inertia
 
 
 def chain_body_name(chain_name: str, i: int) -> str:
@@ -47,8 +47,8 @@ def add_chain(parent, chain: HingedChain) -> list:
         if i == 0:
             body = parent.add_body(
                 name=chain_body_name(chain.name, 0),
-                pos=chain.r_HB_B.tolist(),
-                quat=dcm_to_mujoco_quat(chain.dcm_HB).tolist(),
+                pos=frame_values(chain.r_HB_B),
+                quat=frame_values(dcm_to_mujoco_quat(chain.dcm_HB)),
             )
         else:
             body = bodies[-1].add_body(name=chain_body_name(chain.name, i), pos=[-2.0 * chain.d, 0.0, 0.0])

@@ -25,7 +25,7 @@ import numpy as np
 
 from ...spacecraft import Spacecraft
 from .chain_model import add_chain
-from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, set_body_inertia  # noqa: F401
+from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, frame_values, set_body_inertia  # noqa: F401,E501
 
 POINT_MASS_BODY = "body"
 POINT_MASS_JOINTS = ("x", "y", "z")
@@ -110,7 +110,7 @@ def multibody_spec(sc: Spacecraft) -> mujoco.MjSpec:
         motor.forcelimited = mujoco.mjtLimited.mjLIMITED_FALSE
 
     for p in sc.panels:
-        body = hub.add_body(name=p.name, pos=p.r_HB_B.tolist(), quat=dcm_to_mujoco_quat(p.dcm_HB).tolist())
+        body = hub.add_body(name=p.name, pos=frame_values(p.r_HB_B), quat=frame_values(dcm_to_mujoco_quat(p.dcm_HB)))
         body.explicitinertial = True
         body.mass = p.mass
         body.ipos = [-p.d, 0.0, 0.0]

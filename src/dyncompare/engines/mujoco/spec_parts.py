@@ -78,8 +78,19 @@ def dcm_to_mujoco_quat(dcm_HB: np.ndarray) -> np.ndarray:
     return quat if quat[0] >= 0 else -quat
 
 
+#: MuJoCo's XML writer prints a number below this magnitude as 0; frame entries that small
+#: are set to 0 in the spec itself, so the exported MJCF compiles to the same model
+FRAME_ZERO = 1e-15
+
+
+def frame_values(values) -> list[float]:
+    """A body position or quaternion for the spec, entries below :data:`FRAME_ZERO` in
+    magnitude set to exactly 0 (e.g. ``sin(pi)`` = 1.2e-16 from a computed frame)."""
+    return [0.0 if abs(float(v)) < FRAME_ZERO else float(v) for v in values]
+
+
 def _new_spec(model_name: str) -> mujoco.MjSpec:
-    """Spec with gravity zero and contact and constraint disabled (physics.md 7.1)."""
+    """Spec with gravity zero and contact and constraint disabled (:ref:`MuJoCo model <equations-mujoco-model>`)."""
     spec = mujoco.MjSpec()
     spec.modelname = model_name
     spec.option.gravity = [0.0, 0.0, 0.0]
