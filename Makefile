@@ -34,6 +34,8 @@ RESULTS := results
 BASILISK ?= 1
 ifeq ($(BASILISK),1)
 BOOK_ENV := $(BSK_STAMP)
+# with Basilisk asked for, a chapter or test that needs it fails instead of skipping
+export DYNCOMPARE_REQUIRE_BASILISK := 1
 else ifeq ($(BASILISK),0)
 BOOK_ENV := $(STAMP)
 else
@@ -137,7 +139,7 @@ endif
 # One pytest call: unit tests in tests/ and every scenario notebook in notebooks/ under
 # nbval (lax: a cell fails only on an error or a failed assert). pyproject's
 # norecursedirs keeps book/generated and _build (executed copies) out.
-test: venv
+test: $(BOOK_ENV)
 	$(PY) -m pytest --nbval-lax --nbval-current-env tests notebooks
 
 test-unit: venv

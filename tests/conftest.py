@@ -155,3 +155,15 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
             f"{counts['skipped']:>6} skipped" + (f" {counts['deselected']:>6} deselected" if counts["deselected"] else "")
             + (f" {not_run:>6} not run" if not_run else "")
         )
+
+
+def pytest_sessionstart(session):
+    """With ``DYNCOMPARE_REQUIRE_BASILISK=1`` (``make test`` with the basilisk extra), a
+    missing Basilisk is an error, not a set of skipped tests."""
+    import os
+
+    if os.environ.get("DYNCOMPARE_REQUIRE_BASILISK") == "1":
+        try:
+            import Basilisk  # noqa: F401
+        except ImportError as exc:
+            raise pytest.UsageError(f"DYNCOMPARE_REQUIRE_BASILISK=1 but Basilisk cannot be imported: {exc}") from None
