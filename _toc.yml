@@ -7,6 +7,7 @@ chapters:
   - file: book/generated/scenarioCompareOrbit
   - file: book/generated/scenarioCompareTorque
   - file: book/generated/scenarioCompareRwPanels
+  - file: book/generated/scenarioCompareFlexPanels
   - file: book/generated/scenarioCompareOrbitMultibody
   - file: book/generated/validationBasilisk
   - file: book/generated/sweepOrbitDt

@@ -88,6 +88,7 @@ BY_MODULE = {
     "test_invariants": "physics",
     "test_torque_rwpanels": "physics",
     "test_sweep": "physics",
+    "test_flex_panels": "physics",
 }
 
 _CATEGORY = pytest.StashKey[dict]()  # nodeid -> category

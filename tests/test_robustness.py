@@ -58,6 +58,7 @@ INF = math.inf
 QUICK = {
     "scenarioCompareOrbit": {"n_orbits": 0.5, "dt": 20.0},
     "scenarioCompareOrbitMultibody": {"n_orbits": 0.025},
+    "scenarioCompareFlexPanels": {"n_segments_list": [1, 2], "window_s": 0.1},
 }
 
 
@@ -169,11 +170,14 @@ def _physical_cases():
         yield case({"dtt": 1.0}, ["dtt"], tag="unknown")
         yield case({"DT": 1.0}, ["DT"], tag="unknown-case")
         yield case({"dt": 1.0, "n_orbit": 1.0, "x": 0}, ["n_orbit", "x"], tag="unknown-several")
-        # dt must divide record_dt, and not be absurdly small
-        yield case({"record_dt": 1.5 * d["dt"]}, ["record_dt", "dt"], [repr(1.5 * d["dt"])], "record_dt-not-multiple")
-        yield case({"dt": 2.0 * d["record_dt"]}, ["record_dt", "dt"], [repr(2.0 * d["record_dt"])], "dt-above-record_dt")
-        yield case({"dt": 5e-324}, ["record_dt", "dt"], ["5e-324"], "dt-denormal")
-        yield case({"dt": 1e-300}, ["record_dt", "dt"], ["1e-300"], "dt-too-many-steps")
+        # dt must divide record_dt, and not be absurdly small (a scenario that records every
+        # step has no record_dt: its dt alone is named)
+        if "record_dt" in spec:
+            yield case({"record_dt": 1.5 * d["dt"]}, ["record_dt", "dt"], [repr(1.5 * d["dt"])], "record_dt-not-multiple")
+            yield case({"dt": 2.0 * d["record_dt"]}, ["record_dt", "dt"], [repr(2.0 * d["record_dt"])], "dt-above-record_dt")
+        sampled = ["record_dt", "dt"] if "record_dt" in spec else ["dt"]
+        yield case({"dt": 5e-324}, sampled, ["5e-324"], "dt-denormal")
+        yield case({"dt": 1e-300}, sampled, ["1e-300"], "dt-too-many-steps")
         # orbit: elliptic
         if "eccentricity" in spec:  # (e = 1 is in the generic table)
             yield case({"eccentricity": 1.5}, ["eccentricity"], ["1.5"], "hyperbolic")
@@ -328,8 +332,8 @@ def test_interrupted_run_leaves_previous_results_intact(monkeypatch, tmp_path, f
         _fail_on_call(monkeypatch, engine_base, "propagate_fixed_step", min(2, n_propagations))
     elif fault == "last-propagation":
         _fail_on_call(monkeypatch, engine_base, "propagate_fixed_step", n_propagations)
-    elif fault == "figure":
-        _fail_on_call(monkeypatch, plotting, "figure_svg_bytes", 2)
+    elif fault == "figure":  # the second figure (or the only one) fails to render
+        _fail_on_call(monkeypatch, plotting, "figure_svg_bytes", min(2, sum(f.endswith(".svg") for f in files)))
     elif fault == "temp-write":  # the second temporary file fails to reach the disk
         _fail_on_call(monkeypatch, os, "fsync", 2, exc=OSError, when=lambda fd: _fd_in(fd, tmp_path))
         exc = OSError
@@ -556,7 +560,12 @@ def test_gravity_singularity_is_a_propagation_error(engine_name, compiled):
     assert (step, t) == (1, 10.0)
 
 
-@pytest.mark.parametrize("name", [n for n in SCENARIO_NAMES if "panel_k" in {p.name for p in module(n).PARAMETERS}])
+#: scenarios whose step follows the joint stiffness (a stiffer joint is a smaller step, not a refusal)
+STEP_FOLLOWS_STIFFNESS = {"scenarioCompareFlexPanels"}
+
+
+@pytest.mark.parametrize("name", [n for n in SCENARIO_NAMES if "panel_k" in {p.name for p in module(n).PARAMETERS}
+                                  and n not in STEP_FOLLOWS_STIFFNESS])
 def test_scenario_too_stiff_for_the_step_is_refused_and_writes_nothing(tmp_path, name):
     """A hinge far too stiff for the step: the case refuses it before propagating (it used
     to blow up as a PropagationError, still tested on the engines above), naming ``dt`` and

@@ -40,6 +40,8 @@ DEFAULT_N = (1, 2, 4, 8, 16, 32)
 CHAIN_NAMES = ("array_px", "array_mx")  # order: chain hinged at +x, chain hinged at -x
 #: our BSM against our MuJoCo, hub attitude over the window, every N [rad]
 ATTITUDE_BOUND_RAD = 1e-12
+#: steps per natural period of one segment in the step rule dt(N) = min(dt, T_n / PERIOD_STEPS)
+PERIOD_STEPS = 200
 #: smallest step the rule may give [s] (Basilisk's task period is whole nanoseconds)
 MIN_STEP_S = 1e-9
 
@@ -140,7 +142,7 @@ def natural_period(p: dict[str, Any], n: int) -> float:
 
 def step(p: dict[str, Any], n: int) -> float:
     """The step rule ``dt(N) = min(dt, T_n / 200)`` [s] (before Basilisk's nanosecond rounding)."""
-    return min(p["dt"], natural_period(p, n) / 200.0)
+    return min(p["dt"], natural_period(p, n) / PERIOD_STEPS)
 
 
 def window_steps(p: dict[str, Any], n: int) -> int:
@@ -265,8 +267,14 @@ def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, A
 def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     """The physics checks (``CheckFailed`` naming the check, the value and the bound): at
     every N our BSM and our MuJoCo hub attitudes agree within 1e-12 rad over the window;
-    the root joints move (a range above a tenth of the initial angle, when it is not 0);
-    every step was recorded and the run reached the window; costs, when timed, are positive."""
+    the root joints move (when the initial angle is not 0);
+    every step was recorded and the run reached the window; costs, when timed, are positive.
+
+    The root joints' range is checked against a tenth of what a rigid array would swing from
+    ``theta0_deg`` over the window: ``theta0 (1 - cos w t)``, at most ``theta0`` (``w`` of the
+    whole array on its root joint, :func:`natural_period` at N = 1)."""
+    w_t = 2.0 * math.pi / natural_period(p, 1) * p["window_s"]
+    swing_fraction = min(1.0, 0.5 * w_t**2)
     for r in summary["rows"]:
         n = r["n_segments"]
         require(f"N = {n}: BSM vs MuJoCo hub attitude [rad]", r["cross_engine_attitude_max_rad"], ATTITUDE_BOUND_RAD)
@@ -276,7 +284,7 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
                      f"ends at {r['tf_s']!r} s, window {p['window_s']!r} s")
         if p["theta0_deg"] != 0:
             require(f"N = {n}: root joint range [rad]", r["root_theta_range_rad"], np.inf,
-                    above=0.1 * math.radians(abs(p["theta0_deg"])))
+                    above=0.1 * math.radians(abs(p["theta0_deg"])) * swing_fraction)
         if "bsm_s_per_step" in r:
             for e in ("bsm", "mujoco"):
                 require(f"N = {n}: {e} cost per step [s]", r[f"{e}_s_per_step"], np.inf, above=0.0)

@@ -57,6 +57,12 @@ SCENARIOS: dict[str, ScenarioInfo] = {
             "Reaction wheels and panels, free floating",
         ),
         ScenarioInfo(
+            "scenarioCompareFlexPanels",
+            "dyncompare.scenarios.compare_flex_panels",
+            "Flexible arrays as hinged chains, free floating",
+            regimes=("N=1", "N=2", "N=4", "N=8", "N=16", "N=32"),  # compare_flex_panels.TIMED at the defaults
+        ),
+        ScenarioInfo(
             "scenarioCompareOrbitMultibody",
             "dyncompare.scenarios.compare_orbit_multibody",
             "Multibody spacecraft in orbit",
