@@ -76,6 +76,7 @@ EXPECTED_FIGURES: dict[str, tuple[str, ...]] = {
     "scenarioCompareOrbit": ("trajectory", "accuracy", "crossError"),
     "scenarioCompareTorque": ("rate", "motionAttError", "attError", "momentum"),
     "scenarioCompareRwPanels": ("rate", "panels", "attError"),
+    "scenarioCompareFlexPanels": ("validity", "runtime"),  # the book runs with save_timing
     "scenarioCompareOrbitMultibody": ("compactOrbit", "attError", "regimes"),
     "validationBasilisk": ("attitudeFloor compact", "attitudeFloor extended"),
     "sweepOrbitDt": ("errorVsDt", "workPrecision"),

@@ -53,6 +53,8 @@ HEADLINES: tuple[tuple[str, str | None, str, str, tuple[str, ...], str], ...] = 
      ("cross_engine_basilisk", "attitude_rad"), "cross_engine_attitude_max_rad"),
     ("scenarioCompareRwPanels", None, "hub attitude, BSM vs MuJoCo [rad]", "cross_engine_attitude_max_rad",
      ("cross_engine_basilisk", "attitude_rad"), "cross_engine_attitude_max_rad"),
+    ("scenarioCompareFlexPanels", None, "hub attitude, BSM vs MuJoCo, largest over N [rad]",
+     "cross_engine_attitude_max_rad", ("cross_engine_basilisk", "attitude_rad"), "cross_engine_attitude_max_rad"),
     ("scenarioCompareOrbitMultibody", "compact", "hub attitude, BSM vs MuJoCo [rad]",
      "cross_engine_attitude_max_rad", ("cross_engine_basilisk", "attitude_rad"), "cross_engine_attitude_max_rad"),
     ("scenarioCompareOrbitMultibody", "extended", "hub attitude, BSM vs MuJoCo [rad]",

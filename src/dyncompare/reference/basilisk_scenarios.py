@@ -34,6 +34,10 @@ BASILISK_REFERENCE_FIGURES = {
         "runtime_bsm_s": 0.0120,
         "runtime_mujoco_s": 0.0163,
     },
+    # series.md: nHingedRigidBodyStateEffector vs MJScene, the largest over N = 1 ... 32 (N = 1)
+    "scenarioCompareFlexPanels": {
+        "cross_engine_attitude_max_rad": 4.15e-13,
+    },
     "scenarioCompareOrbitMultibody": {
         "compact": {
             "n_samples": 98,

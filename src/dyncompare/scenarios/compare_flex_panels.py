@@ -225,6 +225,7 @@ def row(n: int, c: Case, bsm, mj) -> dict[str, Any]:
         "cross_engine_attitude_max_rad": float(metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN).max()),
         "cross_engine_rate_max_radps": float(metrics.vector_difference(bsm.omega_BN_B, mj.omega_BN_B).max()),
         "cross_engine_joint_theta_max_rad": float(np.abs(bsm.extras["chain_theta"] - mj.extras["chain_theta"]).max()),
+        "cross_engine_position_max_m": float(metrics.vector_difference(bsm.r_CN_N, mj.r_CN_N).max()),
         "root_theta_range_rad": float(np.ptp(bsm.extras["chain_theta"][:, 0])),
         "joints": n_j,
     }
@@ -250,7 +251,10 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict,
         n = [r["n_segments"] for r in rows]
         out["timing_steps"] = p["timing_steps"]
         out["fit_affine"] = {e: fit_affine(n, [r[f"{e}_s_per_step"] for r in rows]) for e in ("bsm", "mujoco")}
+    # over every size (the book's overview reads these)
+    out["n_samples"] = sum(r["n_samples"] for r in rows)
     out["cross_engine_attitude_max_rad"] = max(r["cross_engine_attitude_max_rad"] for r in rows)
+    out["cross_engine_position_max_m"] = max(r["cross_engine_position_max_m"] for r in rows)
     return out
 
 

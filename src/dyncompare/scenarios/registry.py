@@ -60,8 +60,7 @@ SCENARIOS: dict[str, ScenarioInfo] = {
             "scenarioCompareFlexPanels",
             "dyncompare.scenarios.compare_flex_panels",
             "Flexible arrays as hinged chains, free floating",
-            regimes=("N=1", "N=2", "N=4", "N=8", "N=16", "N=32"),  # compare_flex_panels.TIMED at the defaults
-        ),
+        ),  # one JSON block for all sizes (rows per N); bench takes --regime N=<n> all the same
         ScenarioInfo(
             "scenarioCompareOrbitMultibody",
             "dyncompare.scenarios.compare_orbit_multibody",
