@@ -41,6 +41,8 @@ BUILDERS: dict[str, Callable[[Case], Engine]] = {
     "mujoco": _mujoco,
     "basilisk_bsm": _basilisk("basilisk_bsm"),
     "basilisk_mjscene": _basilisk("basilisk_mjscene"),
+    "basilisk_nhinged": _basilisk("basilisk_nhinged"),
+    "basilisk_ndof": _basilisk("basilisk_ndof"),
 }
 
 

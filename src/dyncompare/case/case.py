@@ -14,8 +14,9 @@ from .grid import TimeGrid
 from .inputs import Inputs
 from .state import InitialState
 
-#: engine names a case can be run on (Basilisk's two when the extra is installed)
-ENGINE_NAMES = ("bsm", "mujoco", "basilisk_bsm", "basilisk_mjscene")
+#: engine names a case can be run on (Basilisk's when the extra is installed: its BSM, its
+#: two BSM builds of hinged chains, its MJScene)
+ENGINE_NAMES = ("bsm", "mujoco", "basilisk_bsm", "basilisk_mjscene", "basilisk_nhinged", "basilisk_ndof")
 
 
 @dataclass(frozen=True)

@@ -68,8 +68,10 @@ try:
     from Basilisk.simulation import (
         extForceTorque,
         hingedRigidBodyStateEffector,
+        nHingedRigidBodyStateEffector,
         reactionWheelStateEffector,
         spacecraft,
+        spinningBodyNDOFStateEffector,
         svIntegrators,
     )
 except ImportError as _exc:  # pragma: no cover - exercised only without bsk
@@ -117,6 +119,7 @@ else:
 # our MuJoCo engine's model builders (the ``mujoco`` package keeps its libmujoco RTLD_LOCAL)
 import mujoco  # noqa: E402
 
+from ..engines.mujoco.chain_model import chain_body_name, chain_joint_name  # noqa: E402
 from ..engines.mujoco.model import (  # noqa: E402
     HUB_BODY,
     POINT_MASS_BODY,
@@ -204,9 +207,7 @@ def _case_grid(case: Case, grid: TimeGrid | None) -> _Grid:
 
 def _constant_inputs(case: Case, engine: str, hinge_torque: bool = True) -> np.ndarray:
     """The case's inputs as one row (wheel torques, hinge torques, force, torque_B);
-    ``ValueError`` for what this adapter cannot give Basilisk (also: hinged chains)."""
-    if case.spacecraft.chains:
-        raise ValueError(f"{engine}: hinged chains are not wired into the Basilisk adapter yet")
+    ``ValueError`` for what this adapter cannot give Basilisk (chains take no inputs)."""
     inputs = case.inputs
     if not inputs.is_constant:
         raise ValueError(f"{engine}: the Basilisk adapter takes constant inputs only (the case has a schedule)")
@@ -335,7 +336,81 @@ def _earth(mu: float):
 # --------------------------------------------------------------------------------------
 
 
-def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transverse: str = "factory") -> BasiliskRun:
+#: Basilisk BSM engine name -> the state effector that carries each hinged chain
+CHAIN_EFFECTORS = {"basilisk_bsm": "nHingedRigidBodyStateEffector",
+                   "basilisk_nhinged": "nHingedRigidBodyStateEffector",
+                   "basilisk_ndof": "spinningBodyNDOFStateEffector"}
+
+
+def _chain_nhinged(chain, index: int):
+    """One ``nHingedRigidBodyStateEffector`` for a chain: its ``r_HB_B`` and ``dcm_HB`` are
+    the chain's root hinge; one ``HingedPanel`` per segment (mass, ``IPntS_S`` the segment
+    tensor about its CoM in S axes, ``d``, ``k``, ``c``, rest angle ``theta_0 = 0``, the
+    segment's initial relative angle and rate). Basilisk's effector places panel ``i`` at
+    ``r_HB_B + sum_{l<i} -2 d s1_l - d s1_i`` with ``[S_i B] = M2(theta_0 + ... + theta_i)
+    [HB]``: the angles are relative to the parent, as ours (its equations assume equal
+    panels, which a chain's segments are). Returns the effector, the panels and each
+    segment's ``HingedRigidBodyMsgPayload`` output message (root first)."""
+    eff = nHingedRigidBodyStateEffector.NHingedRigidBodyStateEffector()
+    eff.ModelTag = f"nHinged_{chain.name}"
+    # explicit state names: the default ones count a class-wide ID that a destructor resets
+    eff.nameOfThetaState = f"{chain.name}_nHingedTheta{index}"
+    eff.nameOfThetaDotState = f"{chain.name}_nHingedThetaDot{index}"
+    eff.r_HB_B = _col(chain.r_HB_B)
+    eff.dcm_HB = np.asarray(chain.dcm_HB, float).tolist()
+    panels = []
+    for i in range(chain.n_segments):
+        panel = nHingedRigidBodyStateEffector.HingedPanel()
+        panel.mass = float(chain.mass)
+        panel.IPntS_S = np.diag(np.asarray(chain.inertia_S, float)).tolist()
+        panel.d = float(chain.d)
+        panel.k = float(chain.k)
+        panel.c = float(chain.c)
+        panel.theta_0 = 0.0
+        panel.thetaInit = float(chain.theta0[i])
+        panel.thetaDotInit = float(chain.theta_dot0[i])
+        eff.addHingedPanel(panel)  # copied into the effector
+        panels.append(panel)
+    return eff, panels, [eff.nHingedRigidBodyOutMsgs[i] for i in range(chain.n_segments)]
+
+
+def _chain_ndof(chain, index: int):
+    """One ``spinningBodyNDOFStateEffector`` for a chain, one ``SpinningBody`` link per
+    segment: spin axis ``sHat_S = (0, 1, 0)`` (the hinge axis, segment y), ``r_ScS_S =
+    (-d, 0, 0)`` (CoM from the link's hinge), ``ISPntSc_S`` the segment tensor, ``k``, ``c``,
+    the initial relative angle and rate; link 0 hangs from the hub at ``r_SP_P = r_HB_B``
+    with ``dcm_S0P = [HB]``, link ``i > 0`` from link ``i - 1`` at ``r_SP_P = (-2 d, 0, 0)``
+    with ``dcm_S0P = I``. Basilisk rotates link ``i`` from its zero frame by ``+theta_i``
+    about ``sHat`` (``[S0 S] = PRV2C(-theta sHat)``), so ``[S_i B] = M2(theta_i) [S_{i-1} B]``,
+    ours. Returns the effector, the links and each link's output message (root first)."""
+    eff = spinningBodyNDOFStateEffector.SpinningBodyNDOFStateEffector()
+    eff.ModelTag = f"NDOF_{chain.name}"
+    eff.setNameOfThetaState(f"{chain.name}_ndofTheta{index}")
+    eff.setNameOfThetaDotState(f"{chain.name}_ndofThetaDot{index}")
+    links = []
+    for i in range(chain.n_segments):
+        link = spinningBodyNDOFStateEffector.SpinningBody()
+        link.setMass(float(chain.mass))
+        link.setISPntSc_S(np.diag(np.asarray(chain.inertia_S, float)).tolist())
+        link.setSHat_S([[0.0], [1.0], [0.0]])
+        link.setR_ScS_S([[-float(chain.d)], [0.0], [0.0]])
+        if i == 0:
+            link.setR_SP_P(_col(chain.r_HB_B))
+            link.setDCM_S0P(np.asarray(chain.dcm_HB, float).tolist())
+        else:
+            link.setR_SP_P([[-2.0 * float(chain.d)], [0.0], [0.0]])
+            link.setDCM_S0P(np.eye(3).tolist())
+        link.setK(float(chain.k))
+        link.setC(float(chain.c))
+        link.setThetaInit(float(chain.theta0[i]))
+        link.setThetaDotInit(float(chain.theta_dot0[i]))
+        eff.addSpinningBody(link)  # shared: kept alive in the run's handles
+        links.append(link)
+    return eff, links, [eff.spinningBodyOutMsgs[i] for i in range(chain.n_segments)]
+
+
+def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transverse: str = "factory",
+                     engine: str = "basilisk_bsm") -> BasiliskRun:
     """Build Basilisk's back-substitution ``spacecraft.Spacecraft`` of a case.
 
     Parameters
@@ -354,7 +429,8 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
         torque: ``extForceTorque`` (``extForce_N`` or ``extForce_B``, ``extTorquePntB_B``).
         Point-mass gravity at the origin (``gravBodyFactory`` Earth with ``mu``
         overridden) when the case has gravity. ``translational_only``: Basilisk's
-        ``pointMassTranslationalOnly``.
+        ``pointMassTranslationalOnly``. Hinged chains: one state effector per chain, by
+        ``engine`` (:data:`CHAIN_EFFECTORS`: :func:`_chain_nhinged` or :func:`_chain_ndof`).
     grid : TimeGrid, optional
         Steps and sampling (default the case's): task period = RK4 step in integer
         nanoseconds, ``n_steps`` ticks, a sample every ``record_every`` ticks with t = 0
@@ -363,18 +439,26 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
         Wheel transverse inertia handed to Basilisk: the factory's ``Jt = Jg = Js/2``
         (what the reference scripts use) or each wheel's ``jt``. The balanced wheel model
         never uses it; both give bit-identical trajectories (tested).
+    engine : {"basilisk_bsm", "basilisk_nhinged", "basilisk_ndof"}
+        The name of the build (the trajectory's ``engine``) and the effector of the
+        chains: ``nHingedRigidBodyStateEffector`` for the first two (the same build),
+        ``spinningBodyNDOFStateEffector`` (N links) for ``basilisk_ndof``.
 
     Returns
     -------
     BasiliskRun
-        ``execute()`` gives a :class:`Trajectory` with ``engine="basilisk_bsm"``.
+        ``execute()`` gives a :class:`Trajectory` with ``engine`` as given; with chains its
+        ``extras`` hold ``chain_theta``, ``chain_theta_dot`` (every joint, chains in order,
+        root first: the effectors' per-segment output messages).
     """
+    if engine not in CHAIN_EFFECTORS:
+        raise ValueError(f"engine = {engine!r} is invalid: expected one of {', '.join(CHAIN_EFFECTORS)}")
     grid = _case_grid(case, grid)
     sc, mu, init = case.spacecraft, case.mu, case.initial
     translational_only = case.translational_only
     if wheel_transverse not in ("factory", "description"):
         raise ValueError(f"wheel_transverse must be 'factory' or 'description', got {wheel_transverse!r}")
-    u = _constant_inputs(case, "basilisk_bsm")
+    u = _constant_inputs(case, engine)
     n_w, n_p = len(sc.wheels), len(sc.panels)
     torque = u[n_w + n_p + 3 : n_w + n_p + 6]
     force = u[n_w + n_p : n_w + n_p + 3]
@@ -461,6 +545,17 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
     h["panels"] = panels
     h["hinge_msgs"] = hinge_msgs
 
+    chain_outputs = []  # per chain: the output message of each segment, root first
+    chain_parts = []
+    add_chain = _chain_ndof if engine == "basilisk_ndof" else _chain_nhinged
+    for index, chain in enumerate(sc.chains):
+        eff, segments, msgs = add_chain(chain, index)
+        sco.addStateEffector(eff)
+        sim.AddModelToTask(_TASK, eff)
+        chain_parts.append((eff, segments))
+        chain_outputs.append(msgs)
+    h["chains"] = chain_parts
+
     if np.any(torque != 0) or np.any(force != 0):
         ext = extForceTorque.ExtForceTorque()
         ext.ModelTag = "externalTorque"
@@ -478,7 +573,8 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
     ch_state = _channel(sim, sco.scStateOutMsg, grid)
     ch_rw = _channel(sim, rw_effector.rwSpeedOutMsg, grid) if rw_effector is not None else None
     ch_panels = [_channel(sim, hp.hingedRigidBodyOutMsg, grid) for hp in panels]
-    h["channels"] = (ch_state, ch_rw, ch_panels)
+    ch_chains = [_channel(sim, msg, grid) for msgs in chain_outputs for msg in msgs]
+    h["channels"] = (ch_state, ch_rw, ch_panels, ch_chains)
 
     sim.InitializeSimulation()
     n_wheels = len(sc.wheels)
@@ -504,8 +600,14 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
             else np.zeros((n, 0))
         )
         switches = int(sco.scStateOutMsg.read().MRPSwitchCount) if not translational_only else 0
+        chain_extras = {}
+        if ch_chains:
+            chain_extras = {
+                "chain_theta": np.column_stack([_columns(c.field("theta", final), n) for c in ch_chains]),
+                "chain_theta_dot": np.column_stack([_columns(c.field("thetaDot", final), n) for c in ch_chains]),
+            }
         return Trajectory(
-            engine="basilisk_bsm",
+            engine=engine,
             t_s=_seconds(t_ns),
             r_CN_N=ch_state.field("r_CN_N", final).reshape(n, 3),
             v_CN_N=ch_state.field("v_CN_N", final).reshape(n, 3),
@@ -520,6 +622,7 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
                 "v_BN_N": ch_state.field("v_BN_N", final).reshape(n, 3),
                 "t_ns": t_ns,
                 "basilisk_version": BASILISK_VERSION,
+                **chain_extras,
             },
         )
 
@@ -528,7 +631,8 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
         traj.final = collect_one(run, True)
         return traj
 
-    return BasiliskRun("basilisk_bsm", sim, grid.stop_ns, h, collect, info={"dt_ns": grid.dt_ns})
+    return BasiliskRun(engine, sim, grid.stop_ns, h, collect,
+                       info={"dt_ns": grid.dt_ns, "chain_effector": CHAIN_EFFECTORS[engine] if sc.chains else None})
 
 
 def run_spacecraft(case: Case, grid: TimeGrid | None = None, **kwargs) -> Trajectory:
@@ -590,7 +694,8 @@ def mjscene_initial_hub_state(case: Case):
     (:ref:`free joint <equations-mujoco-free-joint>`), by :func:`dyncompare.case.hub_origin_state`.
 
     ``c`` is the system CoM from the hub origin with the MuJoCo masses (wheels included)
-    at the initial deflections; ``c'`` its hub-frame rate from the initial hinge rates.
+    at the initial deflections (chain segments at their initial angles); ``c'`` its
+    hub-frame rate from the initial hinge and joint rates.
 
     Returns
     -------
@@ -604,6 +709,16 @@ def mjscene_initial_hub_state(case: Case):
     for p, th, thd in zip(sc.panels, init.hinge_theta, init.hinge_theta_dot):
         if thd != 0:
             c_prime = c_prime + p.mass * p.d * thd * p.dcm_SB(th)[2] / m_total
+    if sc.chains:  # every segment at its initial angle, with its B-frame velocity
+        from ..engines.bsm.chain import chain_kinematics  # noqa: PLC0415
+
+        m_c, mc, mc_prime = m_total, m_total * c, m_total * c_prime
+        for ch in sc.chains:
+            kin = chain_kinematics(ch, ch.theta0, ch.theta_dot0)
+            m_c += ch.total_mass
+            mc = mc + ch.mass * kin.r.sum(axis=0)
+            mc_prime = mc_prime + ch.mass * kin.r_prime.sum(axis=0)
+        c, c_prime = mc / m_c, mc_prime / m_c
     r_B, v_B = hub_origin_state(init.r_CN_N, init.v_CN_N, init.sigma_BN, init.omega_BN_B, c, c_prime)
     return r_B, v_B, c
 
@@ -778,10 +893,17 @@ def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _Is
     ch_origin = _channel(sim, hub.getOrigin().stateOutMsg, grid, 0)
     wheel_joints = [scene.getBody(w.name).getScalarJoint(wheel_joint_name(w.name)) for w in sc.wheels]
     panel_joints = [scene.getBody(p.name).getScalarJoint(panel_joint_name(p.name)) for p in sc.panels]
+    # the nested chain bodies of our spec: "<chain>_seg<i>" on hinge "<chain>_hinge<i>" (relative angle)
+    chain_joints = [scene.getBody(chain_body_name(ch.name, i)).getScalarJoint(chain_joint_name(ch.name, i))
+                    for ch in sc.chains for i in range(ch.n_segments)]
+    chain_theta0 = [float(x) for ch in sc.chains for x in ch.theta0]
+    chain_theta_dot0 = [float(x) for ch in sc.chains for x in ch.theta_dot0]
     ch_wheels = [_channel(sim, j.stateDotOutMsg, grid, 0) for j in wheel_joints]
     ch_theta = [_channel(sim, j.stateOutMsg, grid, 0) for j in panel_joints]
     ch_theta_dot = [_channel(sim, j.stateDotOutMsg, grid, 0) for j in panel_joints]
-    h["channels"] = (ch_com, ch_hub, ch_origin, ch_wheels, ch_theta, ch_theta_dot)
+    ch_chain = [_channel(sim, j.stateOutMsg, grid, 0) for j in chain_joints]
+    ch_chain_dot = [_channel(sim, j.stateDotOutMsg, grid, 0) for j in chain_joints]
+    h["channels"] = (ch_com, ch_hub, ch_origin, ch_wheels, ch_theta, ch_theta_dot, ch_chain, ch_chain_dot)
 
     sim.InitializeSimulation()
     # initial conditions after initialization (the compiled qpos0/qvel0 are overwritten)
@@ -792,6 +914,10 @@ def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _Is
     for joint, omega in zip(wheel_joints, init.wheel_speeds):
         if omega != 0:
             joint.setVelocity(float(omega))
+    for joint, th, thd in zip(chain_joints, chain_theta0, chain_theta_dot0):
+        joint.setPosition(th)
+        if thd != 0:
+            joint.setVelocity(thd)
     hub.setPosition([float(x) for x in r_B0])
     hub.setVelocity([float(x) for x in v_B0])
     if np.any(init.sigma_BN != 0):
@@ -823,6 +949,7 @@ def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _Is
                 "t_ns": t_ns,
                 "c_B0": c_B,
                 "basilisk_version": BASILISK_VERSION,
+                **({"chain_theta": stack(ch_chain), "chain_theta_dot": stack(ch_chain_dot)} if ch_chain else {}),
             },
         )
 

@@ -1,10 +1,13 @@
-"""Basilisk's two engines as engines of the runner (:mod:`dyncompare.runner`).
+"""Basilisk's engines as engines of the runner (:mod:`dyncompare.runner`).
 
 ``basilisk_bsm`` is Basilisk's C++ ``spacecraft`` (back-substitution), ``basilisk_mjscene``
 its ``MJScene`` (MuJoCo), both on Basilisk's RK4, built from the same
-:class:`~dyncompare.case.Case` as ours by :mod:`dyncompare.reference.basilisk`. Needs the
-basilisk extra (PyPI ``bsk==2.12.1``): importing this module without it raises
-``ImportError``.
+:class:`~dyncompare.case.Case` as ours by :mod:`dyncompare.reference.basilisk`. For hinged
+chains Basilisk's BSM has two builds: ``basilisk_nhinged`` (each chain one
+``nHingedRigidBodyStateEffector``, N hinged panels; ``basilisk_bsm`` builds chains the same
+way) and ``basilisk_ndof`` (each chain one ``spinningBodyNDOFStateEffector``, N links);
+``basilisk_mjscene`` nests the chain bodies of our MuJoCo spec. Needs the basilisk extra
+(PyPI ``bsk==2.12.1``): importing this module without it raises ``ImportError``.
 """
 
 from __future__ import annotations
@@ -12,6 +15,9 @@ from __future__ import annotations
 from ..case import Case, TimeGrid
 from ..engines.base import Trajectory
 from . import basilisk
+
+#: the engine names this module builds
+KINDS = ("basilisk_bsm", "basilisk_nhinged", "basilisk_ndof", "basilisk_mjscene")
 
 
 class BasiliskEngine:
@@ -21,21 +27,21 @@ class BasiliskEngine:
 
     Parameters
     ----------
-    kind : {"basilisk_bsm", "basilisk_mjscene"}
+    kind : {"basilisk_bsm", "basilisk_nhinged", "basilisk_ndof", "basilisk_mjscene"}
     case : Case
     """
 
     def __init__(self, kind: str, case: Case):
-        if kind not in ("basilisk_bsm", "basilisk_mjscene"):
-            raise ValueError(f"engine = {kind!r} is invalid: expected 'basilisk_bsm' or 'basilisk_mjscene'")
+        if kind not in KINDS:
+            raise ValueError(f"engine = {kind!r} is invalid: expected one of {', '.join(map(repr, KINDS))}")
         self.name = kind
         self.case = case
 
     def build(self, grid: TimeGrid | None = None):
         """The Basilisk run of the case on ``grid`` (default the case's), initialised, not run."""
-        if self.name == "basilisk_bsm":
-            return basilisk.build_spacecraft(self.case, grid)
-        return basilisk.build_mjscene(self.case, grid)
+        if self.name == "basilisk_mjscene":
+            return basilisk.build_mjscene(self.case, grid)
+        return basilisk.build_spacecraft(self.case, grid, engine=self.name)
 
     def propagate(self, grid: TimeGrid | None = None, compiled: bool | None = None) -> Trajectory:
         """Build on ``grid`` and execute (``compiled`` is ignored: Basilisk is C++)."""
