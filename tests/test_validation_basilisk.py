@@ -38,6 +38,7 @@ HORIZON = {
     "scenarioCompareOrbitMultibody": 600.0,
     "scenarioCompareTorque": 600.0,
     "scenarioCompareRwPanels": 60.0,
+    "scenarioCompareFlexPanels": 60.0,  # chain cases take their sample-by-sample window (V.CHAIN_WINDOW_CAP_S)
 }
 #: ours vs Basilisk's distance to the truth, BSM: both carry the same truncation error
 BSM_TRUTH_SLACK_M = 1e-8
@@ -167,7 +168,8 @@ def test_randomized_sample_by_sample(random_sets, case, index):
     scenario, regime = case
     res = _run(scenario, regime, **random_sets[index][scenario])
     _assert_passes(res)
-    assert res.dt == random_sets[index][scenario]["dt"]
+    if "dt" in random_sets[index][scenario]:  # (FlexPanels: the step follows its step rule)
+        assert res.dt == random_sets[index][scenario]["dt"]
     if res.orbiting and res.mujoco_floor is not None:
         # MuJoCo differs from MJScene by no more than it differs from itself under 1 ulp
         mj = res.metrics()["mujoco_vs_mjscene"]["attitude_rad"]

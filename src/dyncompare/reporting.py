@@ -74,6 +74,11 @@ BASILISK_RATIO_NOTE = (
     "*Speedup BSM (Basilisk/ours)* is Basilisk's `spacecraft` time divided by our BSM's, *Speedup MuJoCo "
     "(MJScene/ours)* `MJScene`'s time divided by our MuJoCo engine's: above 1 ours is the faster one."
 )
+BASILISK_CHAIN_NOTE = (
+    "For the hinged chains (scenarioCompareFlexPanels) Basilisk's spacecraft carries each chain as an "
+    "nHingedRigidBodyStateEffector; *Basilisk NDOF* is the same spacecraft with spinningBodyNDOFStateEffector "
+    "chains, its ratio over our BSM's time beside it."
+)
 CSV_PRECISION_NOTE = (
     "Times as the CSV rounds them (four decimals of a second; fewer than three significant figures below "
     "0.01 s): the JSON with the unrounded medians is not beside it."
@@ -149,11 +154,16 @@ def _basilisk_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], l
         if isinstance(c, dict) and all(k in c for k in keys):
             times = [float(c[k]) for k in keys]
             ratios = [times[1] / times[0], times[3] / times[2]]
-            out.append([row[0]] + [significant(v) for v in times + ratios])
+            # columns after the seventh (Basilisk's NDOF build of a chain case, "-" otherwise)
+            extra = ([significant(float(c["basilisk_ndof_s"])), significant(float(c["basilisk_ndof_s"]) / times[0])]
+                     if "basilisk_ndof_s" in c else list(row[7:]))
+            out.append([row[0]] + [significant(v) for v in times + ratios] + extra)
         else:  # the CSV's own digits
             from_csv = True
             out.append(list(row))
     notes = [BASILISK_RATIO_NOTE] + ([CSV_PRECISION_NOTE] if from_csv else [])
+    if len(header) > 7:
+        notes.insert(1, BASILISK_CHAIN_NOTE)
     return header, out, notes
 
 

@@ -1,11 +1,16 @@
 """Side-by-side runtime of our engines and Basilisk's C++ engines on the same work.
 
 Every timed case of every registered scenario (``TIMED`` of the scenario module: the
-cases of its runtime table), at the given parameters: our BSM, Basilisk ``spacecraft``,
-our MuJoCo engine, Basilisk ``MJScene``, all built from the one case by the runner, on RK4
-with the same step and horizon, recorders off, setup excluded, one warm-up, interleaved
-trials, median (the :ref:`runtime protocol <conventions-runtime>`). Written to
-``results/basilisk_runtime.csv`` with the machine description beside it.
+cases of its runtime table; a module's ``timed_case(params, label)``, where it has one,
+gives the case to time, e.g. scenarioCompareFlexPanels' first ``timing_steps`` steps), at
+the given parameters: our BSM, Basilisk ``spacecraft``, our MuJoCo engine, Basilisk
+``MJScene``, all built from the one case by the runner, on RK4 with the same step and
+horizon, recorders off, setup excluded, one warm-up, interleaved trials, median (the
+:ref:`runtime protocol <conventions-runtime>`). A case with hinged chains runs Basilisk's
+three builds of it: ``spacecraft`` with ``nHingedRigidBodyStateEffector`` chains (the
+"Basilisk spacecraft" column), ``MJScene``, and ``spacecraft`` with
+``spinningBodyNDOFStateEffector`` chains (the last two columns, "-" for the other cases).
+Written to ``results/basilisk_runtime.csv`` with the machine description beside it.
 """
 
 from __future__ import annotations
@@ -21,8 +26,12 @@ from ..scenarios.registry import SCENARIOS
 from ..timing import machine_description, time_interleaved
 
 HEADER = ["Case", "BSM (ours) [s]", "Basilisk spacecraft [s]", "MuJoCo (ours) [s]", "Basilisk MJScene [s]",
-          "Speedup BSM (Basilisk/ours)", "Speedup MuJoCo (MJScene/ours)"]
+          "Speedup BSM (Basilisk/ours)", "Speedup MuJoCo (MJScene/ours)", "Basilisk NDOF [s]",
+          "Speedup BSM (NDOF/ours)"]
 ENGINES = ("bsm", "basilisk_bsm", "mujoco", "basilisk_mjscene")
+#: a case with chains: the engine run for each column key (Basilisk's BSM as nHinged, plus its NDOF build)
+CHAIN_ENGINES = {"bsm": "bsm", "basilisk_bsm": "basilisk_nhinged", "mujoco": "mujoco",
+                 "basilisk_mjscene": "basilisk_mjscene", "basilisk_ndof": "basilisk_ndof"}
 
 
 def timed_cases(params: dict[str, dict[str, Any]] | None = None) -> list[tuple[str, Any]]:
@@ -33,9 +42,12 @@ def timed_cases(params: dict[str, dict[str, Any]] | None = None) -> list[tuple[s
     out = []
     for name, info in SCENARIOS.items():
         module = info.load()
-        cases = module.cases(module.validate_parameters(**params.get(name, {})))
+        p = module.validate_parameters(**params.get(name, {}))
+        cases = module.cases(p)
+        timed = getattr(module, "timed_case", None)
         for label in module.TIMED:
-            out.append((name if len(module.TIMED) == 1 else f"{name} {label}", cases[label]))
+            case = timed(p, label) if timed is not None else cases[label]
+            out.append((name if len(module.TIMED) == 1 else f"{name} {label}", case))
     return out
 
 
@@ -48,13 +60,21 @@ def run_benchmark(trials: int = 5, results_dir=None, params: dict[str, dict[str,
     rows = []
     out = {"trials": trials, "machine": machine_description(), "cases": {}}
     for name, case in timed_cases(params):
-        runs = {e: plan(case, e, record=False) for e in ENGINES}
+        engines = CHAIN_ENGINES if case.spacecraft.chains else {e: e for e in ENGINES}
+        runs = {key: plan(case, e, record=False) for key, e in engines.items()}
         med = time_interleaved({e: r.execute for e, r in runs.items()}, trials)
         ratio_bsm = med["basilisk_bsm"] / med["bsm"]
         ratio_mj = med["basilisk_mjscene"] / med["mujoco"]
-        out["cases"][name] = {**{f"{k}_s": v for k, v in med.items()}, "speedup_bsm": ratio_bsm, "speedup_mujoco": ratio_mj}
-        rows.append([name, f"{med['bsm']:.4f}", f"{med['basilisk_bsm']:.4f}", f"{med['mujoco']:.4f}",
-                     f"{med['basilisk_mjscene']:.4f}", f"{ratio_bsm:.2f}", f"{ratio_mj:.2f}"])
+        entry = {**{f"{k}_s": v for k, v in med.items()}, "speedup_bsm": ratio_bsm, "speedup_mujoco": ratio_mj}
+        row = [name, f"{med['bsm']:.4f}", f"{med['basilisk_bsm']:.4f}", f"{med['mujoco']:.4f}",
+               f"{med['basilisk_mjscene']:.4f}", f"{ratio_bsm:.2f}", f"{ratio_mj:.2f}", "-", "-"]
+        if "basilisk_ndof" in med:
+            entry["speedup_ndof"] = med["basilisk_ndof"] / med["bsm"]
+            entry["steps"] = case.grid.n_steps
+            entry["basilisk_bsm_effector"] = "nHingedRigidBodyStateEffector"
+            row[7:] = [f"{med['basilisk_ndof']:.4f}", f"{entry['speedup_ndof']:.2f}"]
+        out["cases"][name] = entry
+        rows.append(row)
     buf = _io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(HEADER)

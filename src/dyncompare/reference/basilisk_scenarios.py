@@ -34,9 +34,16 @@ BASILISK_REFERENCE_FIGURES = {
         "runtime_bsm_s": 0.0120,
         "runtime_mujoco_s": 0.0163,
     },
-    # series.md: nHingedRigidBodyStateEffector vs MJScene, the largest over N = 1 ... 32 (N = 1)
+    # series.md: nHingedRigidBodyStateEffector vs MJScene over the 8 s window, per N (case label) and the
+    # largest over N = 1 ... 32 (at N = 1); NDOF vs nHinged <= 3.6e-14 at every N
     "scenarioCompareFlexPanels": {
         "cross_engine_attitude_max_rad": 4.15e-13,
+        "N=1": {"cross_engine_attitude_max_rad": 4.15e-13},
+        "N=2": {"cross_engine_attitude_max_rad": 5.04e-14},
+        "N=4": {"cross_engine_attitude_max_rad": 1.51e-15},
+        "N=8": {"cross_engine_attitude_max_rad": 3.28e-15},
+        "N=16": {"cross_engine_attitude_max_rad": 1.24e-14},
+        "N=32": {"cross_engine_attitude_max_rad": 3.72e-14},
     },
     "scenarioCompareOrbitMultibody": {
         "compact": {

@@ -23,6 +23,13 @@ maxima (:meth:`CaseResult.metrics`):
     difference the scenarios are about, e.g. 0.7944 rad of hub attitude in the extended
     regime for both implementations).
 
+A case with hinged chains (scenarioCompareFlexPanels) runs Basilisk's three builds of it:
+``basilisk_bsm`` is then ``nHingedRigidBodyStateEffector`` (``basilisk_nhinged``), and
+``basilisk_ndof`` (``spinningBodyNDOFStateEffector``) adds the pairs ``bsm_vs_ndof`` and
+``ndof_vs_nhinged``; the joint angles of every segment are compared as ``chain_theta_rad``.
+Its window is the scenario's, shortened where Basilisk's BSM builds are slow
+(:data:`CHAIN_WINDOW_CAP_S`; the metrics say so in ``window_note``).
+
 :func:`check_tolerances` applies the tolerances below sample by sample;
 :func:`three_way_rows` and :func:`cross_engine_rows` make the tables of the validation
 notebook; :func:`random_parameter_set` draws the randomized cases.
@@ -39,6 +46,7 @@ Units are SI (m, m/s, kg, kg m^2, rad, rad/s, N m, s).
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import importlib
 import math
@@ -72,6 +80,8 @@ __all__ = [
     "SCENARIO_MODULES",
     "basilisk_available",
     "case_label",
+    "chain_rows",
+    "chain_window",
     "check_tolerances",
     "cross_engine_rows",
     "with_horizon",
@@ -180,6 +190,19 @@ MUJOCO_ORBIT_COM_FLOOR_K = 2.0e-15
 
 _FREE_SPEED_MPS = 1.0  # a case "orbits" (MuJoCo bias round-off floor applies) above this CoM speed
 
+#: Cases with hinged chains (scenarioCompareFlexPanels), every step recorded. Our BSM
+#: against Basilisk's nHinged build and Basilisk's NDOF build against its nHinged build:
+#: the same equations on the same RK4, round-off (both required within 1e-12 rad of hub
+#: attitude over the window at every N).
+CHAIN_BSM_ATTITUDE_TOL_RAD = 1e-12
+#: ... and the relative angle of every joint [rad].
+CHAIN_THETA_TOL_RAD = 1e-12
+#: Windows of the chain cases on Basilisk [s], by segments per array: the full-horizon runs
+#: keep the scenario's window (8 s) up to N = 16 and take 1 s from N = 32 on (Basilisk's
+#: nHinged and NDOF builds cost about 1.3 ms and 3 ms per step there: 8 s is 84161 steps,
+#: minutes); the sample-by-sample runs (any ``horizon_s``) take 0.5 s, 0.25 s from N = 32.
+CHAIN_WINDOW_CAP_S = {"full": ((32, 1.0),), "sample": ((1, 0.5), (32, 0.25))}
+
 
 def mujoco_attitude_floor(t_s, orbiting: bool, measured=None) -> np.ndarray:
     """Per-sample tolerance of the MuJoCo-vs-MJScene hub attitude [rad].
@@ -225,10 +248,31 @@ def _adapter():
 
 
 def basilisk_runs(case: Case) -> dict[str, PlannedRun]:
-    """Basilisk's two engines built from the case, not yet propagated: ``"bsm"``
-    (``spacecraft.Spacecraft``; ``pointMassTranslationalOnly`` for a point mass) and
-    ``"mujoco"`` (``MJScene``; the slide-joint body for a point mass)."""
-    return {"bsm": plan(case, "basilisk_bsm"), "mujoco": plan(case, "basilisk_mjscene")}
+    """Basilisk's engines built from the case, not yet propagated: ``"bsm"``
+    (``spacecraft.Spacecraft``; ``pointMassTranslationalOnly`` for a point mass; chains as
+    ``nHingedRigidBodyStateEffector``), ``"mujoco"`` (``MJScene``; the slide-joint body for a
+    point mass) and, with chains, ``"ndof"`` (chains as ``spinningBodyNDOFStateEffector``)."""
+    runs = {"bsm": plan(case, "basilisk_nhinged" if case.spacecraft.chains else "basilisk_bsm"),
+            "mujoco": plan(case, "basilisk_mjscene")}
+    if case.spacecraft.chains:
+        runs["ndof"] = plan(case, "basilisk_ndof")
+    return runs
+
+
+def chain_window(case: Case, full: bool) -> tuple[Case, str | None]:
+    """A chain case on its validation window (:data:`CHAIN_WINDOW_CAP_S`): the case itself
+    when its window is not capped, else its first steps reaching the cap, with a note."""
+    n = max(ch.n_segments for ch in case.spacecraft.chains)
+    caps = [w for n_min, w in CHAIN_WINDOW_CAP_S["full" if full else "sample"] if n >= n_min]
+    g = case.grid
+    if not caps or caps[-1] >= g.n_steps * g.h:
+        return case, None
+    cap = caps[-1]
+    steps = max(1, math.ceil(cap / g.h - 1e-9))
+    why = (f"Basilisk's BSM builds of N = {n} segments take minutes over the full window" if full
+           else "the sample-by-sample window of the chain cases")
+    note = f"window {steps * g.h:.6g} s ({steps} steps) instead of the scenario's {g.n_steps * g.h:.6g} s: {why}"
+    return case.with_grid(n_steps=steps), note
 
 
 # --------------------------------------------------------------------------------------
@@ -320,6 +364,9 @@ def pair_differences(a: Trajectory, b: Trajectory) -> dict[str, np.ndarray]:
     if a.panel_theta.size and b.panel_theta.size:
         out["hinge_theta_rad"] = np.abs(a.panel_theta - b.panel_theta).max(axis=1)
         out["hinge_theta_dot_radps"] = np.abs(a.panel_theta_dot - b.panel_theta_dot).max(axis=1)
+    if "chain_theta" in a.extras and "chain_theta" in b.extras:
+        out["chain_theta_rad"] = np.abs(a.extras["chain_theta"] - b.extras["chain_theta"]).max(axis=1)
+        out["chain_theta_dot_radps"] = np.abs(a.extras["chain_theta_dot"] - b.extras["chain_theta_dot"]).max(axis=1)
     return out
 
 
@@ -329,6 +376,11 @@ PAIRS = {
     "mujoco_vs_mjscene": ("mujoco", "basilisk_mjscene"),
     "cross_engine_ours": ("bsm", "mujoco"),
     "cross_engine_basilisk": ("basilisk_bsm", "basilisk_mjscene"),
+}
+#: the pairs of a case with chains, besides PAIRS (Basilisk's second BSM build)
+CHAIN_PAIRS = {
+    "bsm_vs_ndof": ("bsm", "basilisk_ndof"),
+    "ndof_vs_nhinged": ("basilisk_ndof", "basilisk_bsm"),
 }
 #: the CoM of each trajectory against the truth
 TRUTH_PAIRS = ("bsm", "mujoco", "basilisk_bsm", "basilisk_mjscene")
@@ -363,6 +415,8 @@ class CaseResult:
         Propagation wall time of each engine [s].
     mjscene_in_process : bool
         Whether MJScene ran in this process (else in a worker subprocess).
+    window_note : str or None
+        Why a chain case runs on a shorter window than its scenario's (None otherwise).
     """
 
     scenario: str
@@ -378,7 +432,13 @@ class CaseResult:
     mujoco_floor: np.ndarray | None = None
     runtime_s: dict = field(default_factory=dict)
     mjscene_in_process: bool = True
+    window_note: str | None = None
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def pairs(self) -> dict[str, tuple[str, str]]:
+        """:data:`PAIRS`, and :data:`CHAIN_PAIRS` where Basilisk's NDOF build ran."""
+        return {**PAIRS, **(CHAIN_PAIRS if "basilisk_ndof" in self.trajectories else {})}
 
     @property
     def label(self) -> str:
@@ -406,7 +466,7 @@ class CaseResult:
         if key not in self._cache:
             n = None if include_final else self.n_grid
             tr = {k: _head(v, n) for k, v in self.trajectories.items()}
-            out = {name: pair_differences(tr[a], tr[b]) for name, (a, b) in PAIRS.items()}
+            out = {name: pair_differences(tr[a], tr[b]) for name, (a, b) in self.pairs.items()}
             out["vs_truth"] = {k: metrics.position_difference(tr[k].r_CN_N, tr["truth"].r_CN_N) for k in TRUTH_PAIRS}
             self._cache[key] = out
         return self._cache[key]
@@ -435,6 +495,8 @@ class CaseResult:
             "runtime_s": dict(self.runtime_s),
             "mjscene_in_process": self.mjscene_in_process,
         }
+        if self.window_note is not None:
+            out["window_note"] = self.window_note
         if self.mujoco_floor is not None:
             out["mujoco_roundoff_floor_rad"] = float(np.max(self.mujoco_floor[: self.n_grid]))
         return out
@@ -496,10 +558,14 @@ def run_case(scenario: str, regime: str | None = None, *, horizon_s: float | Non
     """
     params = _module(scenario).validate_parameters(**overrides)
     case = _case(scenario, regime, params)
-    if horizon_s is not None:
+    note = None
+    if case.spacecraft.chains:  # the window of the scenario, capped (horizon_s: the sample-by-sample caps)
+        case, note = chain_window(case, full=horizon_s is None)
+    elif horizon_s is not None:
         case = with_horizon(case, horizon_s)
-    runs = {"bsm": plan(case, "bsm"), "mujoco": plan(case, "mujoco"), "basilisk_bsm": plan(case, "basilisk_bsm"),
-            "basilisk_mjscene": plan(case, "basilisk_mjscene")}
+    bsk = basilisk_runs(case)
+    runs = {"bsm": plan(case, "bsm"), "mujoco": plan(case, "mujoco"), "basilisk_bsm": bsk["bsm"],
+            "basilisk_mjscene": bsk["mujoco"], **({"basilisk_ndof": bsk["ndof"]} if "ndof" in bsk else {})}
     in_process = _adapter().mjscene_in_process()
 
     tr, runtime, n_grid = {}, {}, None
@@ -516,9 +582,11 @@ def run_case(scenario: str, regime: str | None = None, *, horizon_s: float | Non
     orbiting = float(np.linalg.norm(case.initial.v_CN_N)) > _FREE_SPEED_MPS
     floor = mujoco_roundoff_floor(case, tr["mujoco"]) if (measure_floor and orbiting) else None
     shown = {**overrides, **({"horizon_s": horizon_s} if horizon_s is not None else {})}
+    if note is not None:  # not the scenario's own window: no documented figure applies
+        shown["window_s"] = float(case.grid.n_steps * case.grid.h)
     g = case.grid
     return CaseResult(scenario, regime, shown, params, float(g.dt), int(g.n_steps), int(g.record_every), orbiting, tr,
-                      int(n_grid), floor, runtime, in_process)
+                      int(n_grid), floor, runtime, in_process, note)
 
 
 def run_cases(cases=CASES, *, horizon_s: float | None = None, overrides: dict | None = None,
@@ -543,6 +611,18 @@ def tolerances(result: CaseResult) -> dict[str, dict[str, np.ndarray]]:
     def const(x):
         return np.full(n, float(x))
 
+    if "basilisk_ndof" in result.trajectories:  # a chain case: round-off against both BSM builds
+        bsm = {"attitude_rad": const(CHAIN_BSM_ATTITUDE_TOL_RAD), "chain_theta_rad": const(CHAIN_THETA_TOL_RAD),
+               "com_position_m": const(BSM_COM_TOL_M)}
+        return {
+            "bsm_vs_basilisk": bsm,
+            "ndof_vs_nhinged": bsm,
+            "mujoco_vs_mjscene": {
+                "com_position_m": mujoco_com_tolerance(t, result.orbiting),
+                "attitude_rad": mujoco_attitude_floor(t, result.orbiting, result.mujoco_floor),
+                "chain_theta_rad": const(CHAIN_THETA_TOL_RAD),
+            },
+        }
     return {
         "bsm_vs_basilisk": {
             "attitude_rad": const(BSM_ATTITUDE_TOL_RAD),
@@ -622,8 +702,15 @@ def random_parameter_set(rng: np.random.Generator) -> dict[str, dict[str, Any]]:
     -0.5..0.5 N m); ``dt`` per scenario from {5, 10, 20, 30} s (orbit), {0.05, 0.1, 0.2} s
     (multibody, torque), {0.01, 0.02, 0.05} s (free-floating panels). Sampling periods
     stay the scenarios' defaults except the multibody one (10 s, for a denser
-    sample-by-sample comparison).
+    sample-by-sample comparison). The FlexPanels arrays (from a stream seeded by a copy of ``rng``, which so
+    advances as before): hub mass
+    300..900 kg, inertia 250..500 kg m^2 (triangle), array mass 30..90 kg and length
+    2..4 m, hinge x 0.4..1.2 m, k 300..1000 N m/rad, c 1..8 N m s/rad, root angle
+    -15..15 deg, omega0 -0.03..0.03 rad/s per axis (the step follows the step rule).
     """
+    # the FlexPanels draws come from a stream seeded by a copy of ``rng``: ``rng`` advances as
+    # it always did, so the sets of the other scenarios are the ones they always were
+    flex = np.random.default_rng(copy.deepcopy(rng).integers(0, 2**63, 2))
     deg = {k: float(rng.uniform(0.0, 360.0)) for k in ("raan_deg", "arg_periapsis_deg", "true_anomaly_deg")}
     orbit = {
         "semi_major_axis_m": float(rng.uniform(6800.0e3, 8000.0e3)),
@@ -651,12 +738,24 @@ def random_parameter_set(rng: np.random.Generator) -> dict[str, dict[str, Any]]:
     def pick(choices):
         return float(choices[int(rng.integers(len(choices)))])
 
-    return {
+    out = {
         "scenarioCompareOrbit": {**orbit, **body, "dt": pick((5.0, 10.0, 20.0, 30.0))},
         "scenarioCompareOrbitMultibody": {**orbit, **craft, "dt": pick((0.05, 0.1, 0.2)), "record_dt": 10.0},
         "scenarioCompareTorque": {**orbit, **body, **torque, "dt": pick((0.05, 0.1, 0.2))},
         "scenarioCompareRwPanels": {**craft, "dt": pick((0.01, 0.02, 0.05))},
     }
+    out["scenarioCompareFlexPanels"] = {
+        "hub_mass": float(flex.uniform(300.0, 900.0)),
+        "hub_inertia": _triangle(flex, 250.0, 500.0),
+        "array_mass": float(flex.uniform(30.0, 90.0)),
+        "array_length": float(flex.uniform(2.0, 4.0)),
+        "hinge_x": float(flex.uniform(0.4, 1.2)),
+        "panel_k": float(flex.uniform(300.0, 1000.0)),
+        "panel_c": float(flex.uniform(1.0, 8.0)),
+        "theta0_deg": float(flex.uniform(-15.0, 15.0)),
+        "omega0_B": [float(x) for x in flex.uniform(-0.03, 0.03, 3)],
+    }
+    return out
 
 
 # --------------------------------------------------------------------------------------
@@ -693,16 +792,47 @@ def three_way_rows(results: list[CaseResult]) -> tuple[list[str], list[list[Any]
     rows = []
     for res in results:
         m = res.metrics()
+        chains = "bsm_vs_ndof" in m  # a chain case: Basilisk's BSM is its nHinged build (chain_rows: all three)
         for kind, ours, ref, pair, ref_name in (
-            ("BSM", "bsm", "basilisk_bsm", "bsm_vs_basilisk", "Basilisk BSM"),
+            ("BSM", "bsm", "basilisk_bsm", "bsm_vs_basilisk", "Basilisk nHinged" if chains else "Basilisk BSM"),
             ("MuJoCo", "mujoco", "basilisk_mjscene", "mujoco_vs_mjscene", "MJScene"),
         ):
             p = m[pair]
             rows.append([
                 res.label, res.tf_s, f"{kind} (vs {ref_name})", _truth_name(res), m["vs_truth"][ours],
                 m["vs_truth"][ref], p["com_position_m"], p.get("attitude_rad", "-"), p.get("wheel_speed_radps", "-"),
-                p.get("hinge_theta_rad", "-"),
+                p.get("hinge_theta_rad", p.get("chain_theta_rad", "-")),
             ])
+    return header, rows
+
+
+#: (column header, pair) of :func:`chain_rows`: hub attitude, every build against every other
+CHAIN_COLUMNS = (
+    ("our BSM vs nHinged", "bsm_vs_basilisk"),
+    ("our BSM vs NDOF", "bsm_vs_ndof"),
+    ("NDOF vs nHinged", "ndof_vs_nhinged"),
+    ("our MuJoCo vs MJScene", "mujoco_vs_mjscene"),
+    ("ours: BSM vs MuJoCo", "cross_engine_ours"),
+    ("Basilisk: nHinged vs MJScene", "cross_engine_basilisk"),
+)
+
+
+def chain_rows(results: list[CaseResult]) -> tuple[list[str], list[list[Any]]]:
+    """``(header, rows)`` of the chain cases (scenarioCompareFlexPanels) among ``results``:
+    per case the window, the steps and the largest hub attitude difference [rad] of each
+    pair of :data:`CHAIN_COLUMNS` (Basilisk's three builds and our two engines), then the
+    propagation time per step of each of the five [us]."""
+    engines = ("bsm", "mujoco", "basilisk_bsm", "basilisk_ndof", "basilisk_mjscene")
+    header = (["case", "window [s]", "steps"] + [f"{name} [rad]" for name, _ in CHAIN_COLUMNS]
+              + [f"{e} [us/step]" for e in ("BSM", "MuJoCo", "nHinged", "NDOF", "MJScene")] + ["window"])
+    rows = []
+    for res in results:
+        if "basilisk_ndof" not in res.trajectories:
+            continue
+        m = res.metrics()
+        rows.append([res.label, res.tf_s, res.n_steps] + [m[pair]["attitude_rad"] for _, pair in CHAIN_COLUMNS]
+                    + [1e6 * res.runtime_s[e] / res.n_steps for e in engines]
+                    + [m.get("window_note", "the scenario's")])
     return header, rows
 
 
@@ -711,6 +841,7 @@ _CROSS = (
     ("attitude_rad", "hub attitude [rad]", ("cross_engine_attitude_max_rad",)),
     ("wheel_speed_radps", "wheel speeds [rad/s]", ("cross_engine_wheel_speed_max_radps",)),
     ("hinge_theta_rad", "hinge angles [rad]", ("cross_engine_panel_theta_max_rad",)),
+    ("chain_theta_rad", "chain joint angles [rad]", ("cross_engine_joint_theta_max_rad",)),
 )
 
 
@@ -750,7 +881,8 @@ def tolerance_rows(results: list[CaseResult], names: list[str] | None = None) ->
         worst = max(v for pair in tolerance_margins(res).values() for v in pair.values())
         rows.append([
             res.label, names[i] if names else "-", res.dt, res.tf_s, b.get("attitude_rad", "-"),
-            b.get("wheel_speed_radps", "-"), b.get("hinge_theta_rad", "-"), b["com_position_m"], mj["com_position_m"],
+            b.get("wheel_speed_radps", "-"), b.get("hinge_theta_rad", b.get("chain_theta_rad", "-")),
+            b["com_position_m"], mj["com_position_m"],
             mj.get("wheel_speed_radps", "-"), mj.get("attitude_rad", "-"), m.get("mujoco_roundoff_floor_rad", "-"),
             worst, "yes" if not check_tolerances(res) else "NO",
         ])
@@ -805,6 +937,8 @@ def summary(results: list[CaseResult]) -> dict[str, Any]:
             "mujoco_free_attitude_rad": MUJOCO_FREE_ATTITUDE_TOL_RAD,
             "mujoco_orbit_attitude_floor_k_rad_per_s1_5": MUJOCO_ORBIT_ATTITUDE_FLOOR_K,
             "mujoco_floor_factor": MUJOCO_FLOOR_FACTOR,
+            "chain_bsm_attitude_rad": CHAIN_BSM_ATTITUDE_TOL_RAD,
+            "chain_theta_rad": CHAIN_THETA_TOL_RAD,
         },
         "cases": [
             {**r.metrics(), "label": r.label, "tolerance_margins": tolerance_margins(r),

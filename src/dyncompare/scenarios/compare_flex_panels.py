@@ -175,6 +175,12 @@ def timing_case(c: Case, steps: int) -> Case:
     return c.with_grid(n_steps=steps, record_every=0)
 
 
+def timed_case(p: dict[str, Any], label: str) -> Case:
+    """The timed case of ``label`` (``"N=<n>"``): its first ``timing_steps`` steps, recorders
+    off (what ``dyncompare bench-basilisk`` times)."""
+    return timing_case(case(p, int(label.split("=", 1)[1])), p["timing_steps"])
+
+
 def timed(p: dict[str, Any]) -> dict[str, Any]:
     """Case label -> runtime-table row (the segment count) for the parameters' list."""
     return {case_label(n): str(n) for n in p["n_segments_list"]}
@@ -320,5 +326,4 @@ def bench(regime: str | None = None, trials: int = 5, **params: Any) -> dict[str
     labels = timed(p)
     if regime not in labels:
         raise ValueError(f"{NAME} needs --regime {' or '.join(labels)}, got {regime!r}")
-    n = int(regime.split("=", 1)[1])
-    return bench_case(NAME, regime, timing_case(case(p, n), p["timing_steps"]), trials)
+    return bench_case(NAME, regime, timed_case(p, regime), trials)
