@@ -12,6 +12,7 @@ from ..checks import gravitational_parameter, vec3
 from ..spacecraft import Spacecraft
 from .grid import TimeGrid
 from .inputs import Inputs
+from .options import EngineOptions
 from .state import InitialState
 
 #: engine names a case can be run on (Basilisk's two when the extra is installed)
@@ -83,6 +84,9 @@ class Case:
         Cost limits checked when the case is built.
     name : str
         A label (results, messages).
+    options : EngineOptions
+        Modelling options of the engines (gravity per body or uniform, MuJoCo's frame,
+        the BSM's gravity-gradient torque); the defaults are the engines as Basilisk's.
     """
 
     spacecraft: Spacecraft
@@ -95,6 +99,7 @@ class Case:
     engines: tuple[str, ...] = ("bsm", "mujoco")
     budget: Budget = field(default_factory=Budget)
     name: str = "case"
+    options: EngineOptions = EngineOptions()
 
     def __post_init__(self):
         sc = self.spacecraft
@@ -126,6 +131,8 @@ class Case:
         if unknown or not self.engines:
             raise ValueError(f"engines = {self.engines!r} is invalid: expected a non-empty subset of {ENGINE_NAMES}")
         object.__setattr__(self, "engines", tuple(self.engines))
+        if not isinstance(self.options, EngineOptions):
+            raise ValueError(f"options = {self.options!r} is invalid: expected an EngineOptions")
         if self.translational_only and (n_w or n_p or np.any(sc.hub.r_BcB_B)):
             raise ValueError("translational_only requires a hub without wheels or panels and with r_BcB_B = 0")
         if self.translational_only and not inp.is_constant:

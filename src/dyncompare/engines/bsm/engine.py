@@ -8,7 +8,8 @@ evaluation the coupled equations are reduced to the 6x6 hub system
 
 which is solved by the Schur complement, after which every effector back-substitutes
 for its own second derivatives (physics.md sections 2-5). Gravity is a point-mass field
-evaluated once at the system CoM and applied uniformly (no gravity-gradient torque).
+evaluated once at the system CoM and applied uniformly (no gravity-gradient torque, unless
+the case option ``bsm_gravity_gradient`` adds one: :mod:`.gravity_gradient`).
 
 Two paths compute the same thing: the reference path (this module and
 :mod:`.effectors`, numpy, one object per effector) and the compiled path
@@ -24,6 +25,7 @@ from ...case import Case, hub_origin_state
 from ...orbits.gravity import gravity_field
 from ...spacecraft import Spacecraft
 from ..base import Engine, Trajectory
+from . import gravity_gradient as gg
 from . import kernel
 from .effectors import HingedPanelEffector, ReactionWheelEffector
 
@@ -51,6 +53,11 @@ class BsmEngine(Engine):
         self.spacecraft = spacecraft
         self.mu = case.mu
         self.translational_only = case.translational_only
+        #: case option: "none", "bodies" or "system_inertia" (:mod:`.gravity_gradient`)
+        self.gravity_gradient = case.options.bsm_gravity_gradient
+        if self.translational_only and self.gravity_gradient != "none":
+            raise ValueError(f"bsm_gravity_gradient = {self.gravity_gradient!r} is invalid for a translational_only "
+                             "case (no attitude): expected 'none'")
         hub = spacecraft.hub
         self.m_hub = hub.mass
         self.r_hub = hub.r_BcB_B
@@ -177,6 +184,8 @@ class BsmEngine(Engine):
         if self.has_force:
             v_tr += BN @ self.force_in if self.force_frame_N else self.force_in
         v_rot += -np.cross(omega, inertia @ omega) - inertia_prime @ omega + np.cross(c, F_g_B) + self.tau_B
+        if self.gravity_gradient != "none" and self.mu != 0.0:
+            v_rot += self.gravity_gradient_B(y, BN, m, c, inertia)
         A_inv = np.linalg.inv(A)
         omega_dot = np.linalg.inv(D - C @ A_inv @ B) @ (v_rot - C @ A_inv @ v_tr)
         rddot_B = A_inv @ (v_tr - B @ omega_dot)
@@ -187,6 +196,18 @@ class BsmEngine(Engine):
         rddot_B_back = BN @ ydot[3:6]  # effectors receive the inertial-frame value back
         for e in self.effectors:
             e.derivatives(y, rddot_B_back, omega_dot, ydot)
+
+    def gravity_gradient_B(self, y: np.ndarray, BN: np.ndarray, m: float, c: np.ndarray, inertia: np.ndarray) -> np.ndarray:
+        """The gravity-gradient torque of the case option [N m], B axes (:mod:`.gravity_gradient`):
+        over the hub and panel CoMs (``bodies``) or from the system inertia about the CoM
+        (``system_inertia``); ``inertia`` is the system inertia about B."""
+        if self.gravity_gradient == "bodies":
+            panels = [e for e in self.effectors if isinstance(e, HingedPanelEffector)]
+            masses = [self.m_hub] + [e.m for e in panels]
+            points = [self.r_hub] + [e._frames(y)[6] for e in panels]
+            return gg.bodies_torque_B(self.mu, y[0:3], BN, masses, points, c)
+        r_C = y[0:3] + BN.T @ c
+        return gg.system_inertia_torque_B(self.mu, r_C, BN, gg.inertia_about_com(inertia, m, c))
 
     def post_step_reference(self, y: np.ndarray) -> int:
         """MRP shadow switch after a completed step (``|sigma| > 1``, strict)."""

@@ -9,7 +9,8 @@ The model is packed into float64 arrays (:func:`pack`):
   ``a_theta (3), b_theta (3), c_theta``), so an evaluation allocates nothing;
 * ``inp``: the inputs held over the current step ``[wheel torques (n_w), hinge torques
   (n_p), force (3), torque_B (3)]``, latched by :func:`pre_step` from the schedule
-  ``in_t`` (K,), ``in_v`` (K, n_w + n_p + 6); ``flags = [has_force, force_in_N]``.
+  ``in_t`` (K,), ``in_v`` (K, n_w + n_p + 6); ``flags = [has_force, force_in_N,
+  gravity-gradient mode]`` (the mode of :data:`.gravity_gradient.MODES`).
 
 The arithmetic follows the reference path term by term (same formulas, same explicit
 3x3 inverses); only the summation order inside small products may differ, so the two
@@ -24,6 +25,7 @@ import numpy as np
 
 from ...jit import jit
 from ...orbits.gravity import point_mass_acceleration
+from . import gravity_gradient
 
 HUB_SIZE = 17
 WHEEL_SIZE = 5
@@ -55,7 +57,8 @@ def pack(engine) -> tuple:
     vecs = np.zeros((16, 3))
     pan = np.zeros((max(len(sc.panels), 1), 7))
     inp = engine.input_values[0].copy()
-    flags = np.array([float(engine.has_force), float(engine.force_frame_N)])
+    flags = np.array([float(engine.has_force), float(engine.force_frame_N),
+                      gravity_gradient.MODES[engine.case.options.bsm_gravity_gradient]])
     return hub, wheels, panels, mats, vecs, pan, inp, engine.input_times.copy(), engine.input_values.copy(), flags
 
 
@@ -386,6 +389,8 @@ def rhs(t, y, args, ydot):
     _cross(c, g_B, f)
     for i in range(3):
         v_rot[i] += -tmp2[i] - tmp[i] + f[i] + inp[n_w + n_p + 3 + i]
+    if flags[2] != 0.0:  # case option bsm_gravity_gradient
+        gravity_gradient.add_torque(flags[2], y, hub, panels, BN, c, inertia, m, v_rot)
     # Schur complement solve
     _inv3(A, Ainv)
     _matmul(Cm, Ainv, T1)  # C A^-1

@@ -5,6 +5,12 @@ derivative is :mod:`.kernels` (a Python reference through the ``mujoco`` binding
 numba kernel calling MuJoCo's C API). The free-joint quaternion is four integrated
 components, so RK4 is fourth order on the attitude, and is divided by its norm after each
 step (and inside each derivative evaluation, on a copy).
+
+The case options (:class:`~dyncompare.case.options.EngineOptions`) pick the gravity model
+(``mujoco_gravity``: per body, or one field at the system CoM) and MuJoCo's frame
+(``mujoco_frame``): ``inertial``, or ``com_relative``, the non-rotating frame translating
+with the system CoM, whose origin and velocity are six more states ``y = [qpos, qvel, r_O,
+v_O]``. The outputs are inertial either way (``r_CN_N = r_O +`` the CoM in the frame).
 """
 
 from __future__ import annotations
@@ -94,17 +100,21 @@ class _MujocoEngine(Engine):
         self.model = model
         self.layout = layout
         self.case = case
+        #: the com_relative frame: its origin r_O, v_O are states after qvel
+        self.com_relative = case.options.mujoco_frame == "com_relative"
         self._workspaces: dict[bool, tuple] = {}
 
     def state_names(self) -> list[str]:
-        """``<joint>.<coordinate>`` for every ``qpos`` then every ``qvel`` entry."""
+        """``<joint>.<coordinate>`` for every ``qpos`` then every ``qvel`` entry (then
+        ``frame.r_ON_N[i]``, ``frame.v_ON_N[i]`` in the ``com_relative`` frame)."""
         m = self.model
         names_q, names_v = [], []
         for j in range(m.njnt):
             jn = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) or f"joint{j}"
             names_q += [f"{jn}.{s}" for s in _QPOS_SUFFIX[m.jnt_type[j]]]
             names_v += [f"{jn}.{s}" for s in _QVEL_SUFFIX[m.jnt_type[j]]]
-        return names_q + names_v
+        frame = [f"frame.{n}[{i}]" for n in ("r_ON_N", "v_ON_N") for i in range(3)] if self.com_relative else []
+        return names_q + names_v + frame
 
     def kernels(self, compiled: bool):
         """``(rhs, post_step, args)``; ``compiled`` picks the numba/C-API fast path.
@@ -139,7 +149,26 @@ class _MujocoEngine(Engine):
 
     def _split(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         states = np.atleast_2d(np.asarray(states, dtype=float))
-        return states[:, : self.model.nq], states[:, self.model.nq :]
+        nq, nv = self.model.nq, self.model.nv
+        return states[:, :nq], states[:, nq : nq + nv]
+
+    def frame_origin(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Position [m] and velocity [m/s] of MuJoCo's world origin in N per state, shape (N, 3)
+        each: the ``com_relative`` frame's states, zeros in the inertial frame."""
+        states = np.atleast_2d(np.asarray(states, dtype=float))
+        if not self.com_relative:
+            z = np.zeros((states.shape[0], 3))
+            return z, z.copy()
+        o = self.model.nq + self.model.nv
+        return states[:, o : o + 3].copy(), states[:, o + 3 : o + 6].copy()
+
+    def _in_N(self, a: np.ndarray, origin: np.ndarray) -> np.ndarray:
+        """Frame values ``a`` (N, 3) as inertial ones: ``a + origin`` (``com_relative``), else a copy."""
+        return a + origin if self.com_relative else a.copy()
+
+    def _with_frame(self, y: np.ndarray, r_O: np.ndarray, v_O: np.ndarray) -> np.ndarray:
+        """``y`` with the frame origin appended (``com_relative``), else ``y``."""
+        return np.concatenate([y, r_O, v_O]) if self.com_relative else y
 
 
 def _layout(model: mujoco.MjModel, case: Case, wheel_act: list[int], hinge_dof: list[int], hub_body: int) -> _k.KernelLayout:
@@ -152,8 +181,10 @@ def _layout(model: mujoco.MjModel, case: Case, wheel_act: list[int], hinge_dof: 
     ctrl = np.zeros(model.nu)
     ctrl[wheel_act] = inp[: wheel_act.size]
     torque_body = hub_body if not inputs.torque_B.is_zero else -1
+    options = case.options
     flags = np.array([float(not inputs.force.is_zero), float(inputs.force_frame == "N"),
-                      float(not inputs.hinge_torque.is_zero)])
+                      float(not inputs.hinge_torque.is_zero), float(options.mujoco_gravity == "uniform"),
+                      float(options.mujoco_frame == "com_relative")])
     return _k.KernelLayout(quat_qpos, quat_dof, lin_qpos, lin_dof, case.mu, ctrl, torque_body, hub_body, wheel_act,
                            np.array(hinge_dof, dtype=np.int64), inp, in_t, in_v, flags)
 
@@ -178,19 +209,24 @@ class MujocoPointMassEngine(_MujocoEngine):
         self._slide_v = [int(model.jnt_dofadr[model.joint(n).id]) for n in POINT_MASS_JOINTS]
 
     def initial_state(self) -> np.ndarray:
+        """Slides at the initial position and velocity (in the ``com_relative`` frame: at rest
+        at the origin, the frame at the initial position and velocity)."""
         y = np.zeros(self.model.nq + self.model.nv)
+        if self.com_relative:
+            return self._with_frame(y, self.r_N0, self.v_N0)
         y[self._slide_q] = self.r_N0
         y[self.model.nq + np.array(self._slide_v)] = self.v_N0
         return y
 
     def outputs(self, t_s: np.ndarray, states: np.ndarray, switches: int = 0) -> Trajectory:
-        """``r_CN_N`` = slide positions, ``v_CN_N`` = slide rates; no attitude."""
+        """``r_CN_N`` = slide positions, ``v_CN_N`` = slide rates (plus the frame origin); no attitude."""
         qpos, qvel = self._split(states)
+        r_O, v_O = self.frame_origin(states)
         return Trajectory(
             engine=self.name,
             t_s=np.asarray(t_s, float),
-            r_CN_N=qpos[:, self._slide_q].copy(),
-            v_CN_N=qvel[:, self._slide_v].copy(),
+            r_CN_N=self._in_N(qpos[:, self._slide_q], r_O),
+            v_CN_N=self._in_N(qvel[:, self._slide_v], v_O),
             mrp_switches=int(switches),
         )
 
@@ -245,12 +281,16 @@ class MujocoMultibodyEngine(_MujocoEngine):
         return system_com(self.model, d)  # hub at the origin, identity attitude: B = N
 
     def initial_state(self) -> np.ndarray:
+        """The free joint at the hub origin of the case's system-CoM state (in the
+        ``com_relative`` frame: relative to the CoM, the frame at the CoM state)."""
         m = self.model
         init = self.case.initial
         c, c_rate = self.initial_com_B()
         qpos = m.qpos0.copy()
         qvel = np.zeros(m.nv)
-        r_B, v_B = hub_origin_state(init.r_CN_N, init.v_CN_N, init.sigma_BN, init.omega_BN_B, c, c_rate)
+        zero = np.zeros(3)
+        r_C, v_C = (zero, zero) if self.com_relative else (init.r_CN_N, init.v_CN_N)
+        r_B, v_B = hub_origin_state(r_C, v_C, init.sigma_BN, init.omega_BN_B, c, c_rate)
         qpos[self._hub_q : self._hub_q + 3] = r_B
         qpos[self._hub_q + 3 : self._hub_q + 7] = mrp_to_quaternion(init.sigma_BN)
         qvel[self._hub_v : self._hub_v + 3] = v_B
@@ -258,7 +298,7 @@ class MujocoMultibodyEngine(_MujocoEngine):
         qpos[self._panel_q] = init.hinge_theta
         qvel[self._panel_v] = init.hinge_theta_dot
         qvel[self._wheel_v] = init.wheel_speeds
-        return np.concatenate([qpos, qvel])
+        return self._with_frame(np.concatenate([qpos, qvel]), init.r_CN_N, init.v_CN_N)
 
     def invariants(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Diagnostics of recorded states, shape (N, n): angular momentum about the system
@@ -266,19 +306,24 @@ class MujocoMultibodyEngine(_MujocoEngine):
 
         ``H = sum_i m_i (x_i - c) x (v_i - v_c) + R_i I_i R_i^T w_i`` over the bodies (CoM
         Jacobians), ``E = qvel^T M qvel / 2 + sum k theta^2 / 2`` (joint springs at
-        ``springref = 0``); wheel bodies included.
+        ``springref = 0``); wheel bodies included. In the ``com_relative`` frame the CoM and
+        the energy are inertial again: ``c + r_O`` and ``E + M v_O . v_c + M |v_O|^2 / 2``.
         """
         m = self.model
         d = mujoco.MjData(m)
         springs = [(m.jnt_qposadr[j], m.jnt_stiffness[j]) for j in range(m.njnt) if m.jnt_stiffness[j] > 0]
         jacp, jacr, mv = np.zeros((3, m.nv)), np.zeros((3, m.nv)), np.zeros(m.nv)
+        m_tot = float(sum(mass for mass in m.body_mass[1:] if mass > 0.0))
+        qpos, qvel = self._split(states)
+        r_O, v_O = self.frame_origin(states)
         H, E, C = [], [], []
-        for y in np.atleast_2d(states):
-            d.qpos[:], d.qvel[:] = y[: m.nq], y[m.nq :]
+        for q, v, ro, vo in zip(qpos, qvel, r_O, v_O):
+            d.qpos[:], d.qvel[:] = q, v
             mujoco.mj_fwdPosition(m, d)
             mujoco.mj_mulM(m, d, mv, d.qvel)
-            E.append(0.5 * d.qvel @ mv + sum(0.5 * k * d.qpos[a] ** 2 for a, k in springs))
             c, v_c = system_com(m, d)
+            frame_energy = m_tot * (vo @ v_c) + 0.5 * m_tot * (vo @ vo) if self.com_relative else 0.0
+            E.append(0.5 * d.qvel @ mv + sum(0.5 * k * d.qpos[a] ** 2 for a, k in springs) + frame_energy)
             h = np.zeros(3)
             for i in range(1, m.nbody):
                 mujoco.mj_jacBodyCom(m, d, jacp, jacr, i)
@@ -286,15 +331,17 @@ class MujocoMultibodyEngine(_MujocoEngine):
                 h += m.body_mass[i] * np.cross(d.xipos[i] - c, jacp @ d.qvel - v_c)
                 h += R @ (m.body_inertia[i] * (R.T @ (jacr @ d.qvel)))
             H.append(h)
-            C.append(c)
+            C.append(c + ro)
         return np.array(H), np.array(E), np.array(C)
 
     def outputs(self, t_s: np.ndarray, states: np.ndarray, switches: int = 0) -> Trajectory:
         """System CoM (all massive bodies, wheels included), hub attitude and joint states.
 
-        ``extras`` holds ``r_BN_N`` [m] and ``v_BN_N`` [m/s] of the hub origin.
+        ``extras`` holds ``r_BN_N`` [m] and ``v_BN_N`` [m/s] of the hub origin. In the
+        ``com_relative`` frame both are the frame origin plus the value in the frame.
         """
         qpos, qvel = self._split(states)
+        r_O, v_O = self.frame_origin(states)
         n = qpos.shape[0]
         r_C, v_C = np.empty((n, 3)), np.empty((n, 3))
         d = self._out_data
@@ -303,6 +350,7 @@ class MujocoMultibodyEngine(_MujocoEngine):
             d.qvel[:] = qvel[k]
             mujoco.mj_fwdPosition(self.model, d)
             r_C[k], v_C[k] = system_com(self.model, d)
+        r_C, v_C = self._in_N(r_C, r_O), self._in_N(v_C, v_O)
         h_q, h_v = self._hub_q, self._hub_v
         return Trajectory(
             engine=self.name,
@@ -315,5 +363,5 @@ class MujocoMultibodyEngine(_MujocoEngine):
             panel_theta=qpos[:, self._panel_q].copy(),
             panel_theta_dot=qvel[:, self._panel_v].copy(),
             mrp_switches=int(switches),
-            extras={"r_BN_N": qpos[:, h_q : h_q + 3].copy(), "v_BN_N": qvel[:, h_v : h_v + 3].copy()},
+            extras={"r_BN_N": self._in_N(qpos[:, h_q : h_q + 3], r_O), "v_BN_N": self._in_N(qvel[:, h_v : h_v + 3], v_O)},
         )

@@ -10,14 +10,19 @@ floating-point operations, so they produce bit-identical derivatives:
 3. per-body point-mass gravity at every body CoM (``xipos``) of a body with mass > 0,
    ``xfrc_applied[i, 0:3] = m_i g(xipos_i)`` (world frame, at the CoM, no torque); the
    hub's constant body-frame torque rotated to world into ``xfrc_applied[hub, 3:6]``;
-   ``ctrl`` = motor torques;
+   ``ctrl`` = motor torques. The case options change the gravity and the frame
+   (:func:`_gravity_options`, :func:`_com_frame`): ``uniform`` gravity is ``m_i g(r_C)``
+   with ``r_C`` the system CoM; in the ``com_relative`` frame the world is the
+   non-rotating frame translating with the system CoM, whose origin ``r_O``, ``v_O`` are
+   six more states after ``qvel`` (gravity at ``r_O + xipos_i``, then every body's force
+   less ``m_i a_C``, ``a_C`` = total applied force / total mass, and ``r_O'' = a_C``);
 4. ``mj_fwdVelocity``, ``mj_fwdActuation`` (skipped when the model has no actuators: it
    would only zero ``qfrc_actuator``), ``mj_fwdAcceleration``, ``mj_fwdConstraint``
    (with constraints disabled the last copies ``qacc_smooth`` into ``qacc``);
 5. ``qpos' = qvel`` for Euclidean entries, ``q' = q (x) (0, omega_B) / 2`` for each
    quaternion, ``qvel' = qacc``.
 
-The state is ``y = [qpos (nq), qvel (nv)]``. The kernels see the model through index
+The state is ``y = [qpos (nq), qvel (nv)]`` (``+ [r_O (3), v_O (3)]`` in the ``com_relative`` frame). The kernels see the model through index
 arrays (see :class:`KernelLayout`), so the point-mass (slide joints) and the multibody
 (free joint + hinges) engines share them.
 
@@ -73,8 +78,10 @@ class KernelLayout:
         Inputs held over the current step: wheel torques, hinge torques, force, torque_B.
     in_t, in_v : ndarray, shapes (K,), (K, n_w + n_p + 6)
         The input schedule (:meth:`dyncompare.case.Inputs.packed`).
-    flags : ndarray, shape (3,)
-        ``[has_force, force_in_N, has_hinge_torque]`` as 0.0 / 1.0.
+    flags : ndarray, shape (5,)
+        ``[has_force, force_in_N, has_hinge_torque, gravity_uniform, com_relative]`` as
+        0.0 / 1.0 (the last two: the case options ``mujoco_gravity == "uniform"`` and
+        ``mujoco_frame == "com_relative"``).
     """
 
     quat_qpos: np.ndarray
@@ -156,13 +163,16 @@ def compiled_rhs(t, y, args, ydot):
         for j in range(6):
             xfrc[i, j] = 0.0
     if mu != 0.0:
-        for i in range(1, xfrc.shape[0]):
-            mass = body_mass[i]
-            if mass > 0.0:
-                gx, gy, gz = point_mass_acceleration(mu, xipos[i, 0], xipos[i, 1], xipos[i, 2])
-                xfrc[i, 0] = mass * gx
-                xfrc[i, 1] = mass * gy
-                xfrc[i, 2] = mass * gz
+        if flags[3] == 0.0 and flags[4] == 0.0:
+            for i in range(1, xfrc.shape[0]):
+                mass = body_mass[i]
+                if mass > 0.0:
+                    gx, gy, gz = point_mass_acceleration(mu, xipos[i, 0], xipos[i, 1], xipos[i, 2])
+                    xfrc[i, 0] = mass * gx
+                    xfrc[i, 1] = mass * gy
+                    xfrc[i, 2] = mass * gz
+        else:
+            _gravity_options(mu, y, nq + nv, body_mass, xipos, xfrc, flags[3] != 0.0, flags[4] != 0.0)
     o = wheel_act.shape[0] + hinge_dof.shape[0]
     if torque_body >= 0:
         for r in range(3):
@@ -176,6 +186,8 @@ def compiled_rhs(t, y, args, ydot):
     if flags[2] != 0.0:
         for k in range(hinge_dof.shape[0]):
             qfrc_applied[hinge_dof[k]] = inp[wheel_act.shape[0] + k]
+    if flags[4] != 0.0:
+        _com_frame(y, nq + nv, body_mass, xfrc, ydot)
     for i in range(ctrl.shape[0]):
         ctrl[i] = ctrl_value[i]
     capi.mj_fwdVelocity(m, d)
@@ -217,6 +229,70 @@ def _apply_hub_force(hub, force, in_N, xpos, xipos, xmat, xfrc):
     xfrc[hub, 3] += ay * fz - az * fy
     xfrc[hub, 4] += az * fx - ax * fz
     xfrc[hub, 5] += ax * fy - ay * fx
+
+
+@jit(inline="always")
+def _gravity_options(mu, y, o, body_mass, xipos, xfrc, uniform, com_relative):
+    """Gravity forces of the case options into ``xfrc_applied[:, 0:3]`` (already zeroed).
+
+    ``com_relative``: body positions are ``r_O + xipos`` with the frame origin ``r_O =
+    y[o:o+3]``; ``uniform``: every body gets ``m_i g(r_C)`` with ``r_C = sum m_i xipos_i / M``
+    (plus ``r_O``), else ``m_i g(xipos_i)`` (plus ``r_O``). Bodies of zero mass get nothing.
+    """
+    ox, oy, oz = 0.0, 0.0, 0.0
+    if com_relative:
+        ox, oy, oz = y[o], y[o + 1], y[o + 2]
+    if uniform:
+        mt, sx, sy, sz = 0.0, 0.0, 0.0, 0.0
+        for i in range(1, xfrc.shape[0]):
+            mass = body_mass[i]
+            if mass > 0.0:
+                mt += mass
+                sx += mass * xipos[i, 0]
+                sy += mass * xipos[i, 1]
+                sz += mass * xipos[i, 2]
+        gx, gy, gz = point_mass_acceleration(mu, ox + sx / mt, oy + sy / mt, oz + sz / mt)
+        for i in range(1, xfrc.shape[0]):
+            mass = body_mass[i]
+            if mass > 0.0:
+                xfrc[i, 0] = mass * gx
+                xfrc[i, 1] = mass * gy
+                xfrc[i, 2] = mass * gz
+        return
+    for i in range(1, xfrc.shape[0]):
+        mass = body_mass[i]
+        if mass > 0.0:
+            gx, gy, gz = point_mass_acceleration(mu, ox + xipos[i, 0], oy + xipos[i, 1], oz + xipos[i, 2])
+            xfrc[i, 0] = mass * gx
+            xfrc[i, 1] = mass * gy
+            xfrc[i, 2] = mass * gz
+
+
+@jit(inline="always")
+def _com_frame(y, o, body_mass, xfrc, ydot):
+    """The ``com_relative`` frame: ``a_C`` = sum of the applied forces / total mass, every
+    massive body's force less ``m_i a_C`` (the forces then sum to zero: the CoM stays at
+    rest in the frame), and the frame origin's derivatives ``(v_O, a_C)`` into ``ydot[o:o+6]``."""
+    mt, fx, fy, fz = 0.0, 0.0, 0.0, 0.0
+    for i in range(1, xfrc.shape[0]):
+        fx += xfrc[i, 0]
+        fy += xfrc[i, 1]
+        fz += xfrc[i, 2]
+        if body_mass[i] > 0.0:
+            mt += body_mass[i]
+    ax, ay, az = fx / mt, fy / mt, fz / mt
+    for i in range(1, xfrc.shape[0]):
+        mass = body_mass[i]
+        if mass > 0.0:
+            xfrc[i, 0] -= mass * ax
+            xfrc[i, 1] -= mass * ay
+            xfrc[i, 2] -= mass * az
+    ydot[o] = y[o + 3]
+    ydot[o + 1] = y[o + 4]
+    ydot[o + 2] = y[o + 5]
+    ydot[o + 3] = ax
+    ydot[o + 4] = ay
+    ydot[o + 5] = az
 
 
 @jit
@@ -273,17 +349,21 @@ def reference_rhs(t: float, y: np.ndarray, args: ReferenceArgs, ydot: np.ndarray
     """``dy/dt`` at ``(t, y)`` through the ``mujoco`` Python bindings (module docstring)."""
     m, d, lay = args.model, args.data, args.layout
     nq = m.nq
+    nv = m.nv
     d.qpos[:] = y[:nq]
-    d.qvel[:] = y[nq:]
+    d.qvel[:] = y[nq : nq + nv]
     for a in lay.quat_qpos:
         d.qpos[a : a + 4] = _unit_quaternion(y[a : a + 4])
     mujoco.mj_fwdPosition(m, d)
     d.xfrc_applied[:] = 0.0
-    if lay.mu != 0.0:
+    uniform, com_relative = lay.flags[3] != 0.0, lay.flags[4] != 0.0
+    if lay.mu != 0.0 and not (uniform or com_relative):
         for i in args.massive:
             mass = float(m.body_mass[i])
             g = _gravity_py(lay.mu, float(d.xipos[i, 0]), float(d.xipos[i, 1]), float(d.xipos[i, 2]))
             d.xfrc_applied[i, 0:3] = (mass * g[0], mass * g[1], mass * g[2])
+    elif lay.mu != 0.0:
+        _gravity_options.py_func(lay.mu, y, nq + nv, m.body_mass, d.xipos, d.xfrc_applied, uniform, com_relative)
     o = lay.wheel_act.shape[0] + lay.hinge_dof.shape[0]
     if lay.torque_body >= 0:
         R = d.xmat[lay.torque_body].reshape(3, 3)
@@ -295,6 +375,8 @@ def reference_rhs(t: float, y: np.ndarray, args: ReferenceArgs, ydot: np.ndarray
                                  d.xmat.reshape(-1, 9), d.xfrc_applied)
     if lay.flags[2] != 0.0:
         d.qfrc_applied[lay.hinge_dof] = lay.inp[lay.wheel_act.shape[0] : o]
+    if com_relative:
+        _com_frame.py_func(y, nq + nv, m.body_mass, d.xfrc_applied, ydot)
     d.ctrl[:] = lay.ctrl_value
     mujoco.mj_fwdVelocity(m, d)
     if m.nu > 0:  # no actuators: qfrc_actuator stays zero
@@ -309,7 +391,7 @@ def reference_rhs(t: float, y: np.ndarray, args: ReferenceArgs, ydot: np.ndarray
         ydot[a + 1] = 0.5 * (qw * wx + qy * wz - qz * wy)
         ydot[a + 2] = 0.5 * (qw * wy - qx * wz + qz * wx)
         ydot[a + 3] = 0.5 * (qw * wz + qx * wy - qy * wx)
-    ydot[nq:] = d.qacc
+    ydot[nq : nq + nv] = d.qacc
 
 
 def reference_pre_step(t: float, y: np.ndarray, args: ReferenceArgs) -> None:
