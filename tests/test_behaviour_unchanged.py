@@ -22,6 +22,12 @@ NAMED_CHANGES = {
     ("scenarioCompareRwPanels", "/panel_theta_amplitude_rad"): (
         "new key: the hinge amplitude the physics check needs (check takes the summary, not the trajectories)"
     ),
+    # issue 12 items 5-6 (experiments branch): new keys only, every existing value unchanged
+    **{("scenarioCompareOrbitMultibody", f"/parameters/{k}"): "new notebook parameter (engine options, floor ensemble)"
+       for k in ("mujoco_gravity", "bsm_gravity_gradient", "mujoco_frame", "floor_ensemble_draws",
+                 "floor_ensemble_orbits")},
+    **{("scenarioCompareOrbitMultibody", f"/{k}"): "new block: the gravity experiment and the floor ensemble"
+       for k in ("compact_floor_ensemble", "gravity_experiment", "gravity_gradient_along_trajectory")},
 }
 IGNORED = {"provenance", "results_dir"}  # the run's environment and output folder
 

@@ -190,6 +190,14 @@ def bench(module, regime: str | None = None, trials: int = 5, **params: Any) -> 
     return bench_case(module.NAME, regime, module.cases(p)[label], trials)
 
 
+def experiment_cases(module, p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Case]:
+    """The scenario's experiments (``module.experiment_cases(p, cases)``, if it has any):
+    cases our engines run beyond the scenario's own (engine options, ensembles of one-ulp
+    perturbations), summarized by the same ``summarize``; not cases for Basilisk's engines."""
+    extra = getattr(module, "experiment_cases", None)
+    return {} if extra is None else extra(p, cases)
+
+
 def run(module, show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None,
         **params: Any) -> ScenarioResult:
     """Run a scenario module: parameters -> ``module.cases`` -> every case on its engines ->
@@ -214,6 +222,7 @@ def run(module, show_plots: bool = False, save_json: bool = False, save_timing: 
     """
     p = run_parameters(params, results_dir, save_timing, module.validate_parameters)
     cases = module.cases(p)
+    cases.update(experiment_cases(module, p, cases))
     trajectories = {label: run_case(case) for label, case in cases.items()}
     result = ScenarioResult(p, trajectories)
     result.summary = {**summary_header(module.NAME, p), **module.summarize(p, cases, trajectories)}

@@ -3,7 +3,10 @@
 ``compact`` (hub + three wheels, every mass at the hub origin) sets the noise floor;
 ``extended`` (+ two hinged spring-damper panels with offset CoMs) shows the model
 difference: BSM applies gravity once at the system CoM (no gravity-gradient torque),
-MuJoCo applies it at every body's own CoM.
+MuJoCo applies it at every body's own CoM. The experiments that prove the cause and give
+the floor its statistics are :mod:`.compare_orbit_multibody_experiments`; the notebook
+parameters ``mujoco_gravity``, ``bsm_gravity_gradient`` and ``mujoco_frame`` set the
+engine options of the two regimes themselves.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ import numpy as np
 from .. import metrics
 from ..case import Case, TimeGrid, as_gravity
 from . import common
+from . import compare_orbit_multibody_experiments as experiments
 from .common import final_state_block, initial_orbit_state, kepler_truth, orbit_elements, orbit_period, require
 from .parameters import Param, common_parameters, validate
 from .spacecraft_models import SPACECRAFT_PARAMETERS, build_spacecraft, check_spacecraft_parameters, initial_state, inputs
@@ -29,11 +33,13 @@ PARAMETERS: list[Param] = (
     common_parameters(dt=0.1, record_dt=60.0)
     + [Param("n_orbits", 1.0, "-", "horizon in orbit periods", low=0.0, low_open=True)]
     + SPACECRAFT_PARAMETERS
+    + experiments.OPTION_PARAMETERS
 )
 
 
 def _check(p: dict[str, Any]) -> None:
     check_spacecraft_parameters(p)
+    experiments.check_parameters(p)
     tf = horizon(p)
     if tf < p["record_dt"]:
         raise ValueError(
@@ -53,14 +59,20 @@ def horizon(p: dict[str, Any]) -> float:
 
 
 def cases(p: dict[str, Any]) -> dict[str, Case]:
-    """Both regimes on the initial orbit."""
+    """Both regimes on the initial orbit, with the engine options of the parameters."""
     r0, v0 = initial_orbit_state(p["mu"], orbit_elements(p))
     grid = TimeGrid.from_horizon(p["dt"], horizon(p), p["record_dt"], horizon_name="n_orbits")
     out = {}
     for regime in REGIMES:
         sc = build_spacecraft(p, regime == "extended")
-        out[regime] = Case(sc, initial_state(p, sc, r0, v0), grid, as_gravity(p["mu"]), inputs(p, sc), name=regime)
+        out[regime] = Case(sc, initial_state(p, sc, r0, v0), grid, as_gravity(p["mu"]), inputs(p, sc), name=regime,
+                           options=experiments.options(p))
     return out
+
+
+def experiment_cases(p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Case]:
+    """The gravity experiment and the floor ensemble (:mod:`.compare_orbit_multibody_experiments`)."""
+    return experiments.experiment_cases(p, cases)
 
 
 def gravity_gradient_rate_estimate(case: Case, a: float) -> float:
@@ -78,11 +90,13 @@ def gravity_gradient_rate_estimate(case: Case, a: float) -> float:
 
 
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
-    """The gravity-gradient estimate and, per regime, the metrics of scenarios.md."""
+    """The gravity-gradient estimate and, per regime, the metrics of scenarios.md; then the
+    experiments' blocks when they ran (``compact_floor_ensemble``, ``gravity_experiment``,
+    ``gravity_gradient_along_trajectory``)."""
     s: dict[str, Any] = {"gravity_gradient_rate_estimate_radps2": gravity_gradient_rate_estimate(
         cases["extended"], orbit_elements(p).a)}
-    for regime, tr in trajectories.items():
-        bsm, mj = tr["bsm"], tr["mujoco"]
+    for regime in REGIMES:
+        bsm, mj = trajectories[regime]["bsm"], trajectories[regime]["mujoco"]
         truth = kepler_truth(p["mu"], orbit_elements(p), bsm.t_s)
         att = metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN)
         s[regime] = {
@@ -95,23 +109,29 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
             "attitude_accel_scale_from_peak_radps2": float(2.0 * att.max() / float(bsm.t_s[-1]) ** 2),
             "final_state": {"bsm": final_state_block(bsm, True), "mujoco": final_state_block(mj, True)},
         }
+    s.update(experiments.summarize(p, cases, trajectories))
     return s
 
 
 def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
-    """Figures ``compactOrbit``, ``attError``, ``regimes``."""
-    from .compare_orbit_multibody_figures import plot_results
+    """Figures ``compactOrbit``, ``attError``, ``regimes`` and, with the experiments,
+    ``gravityExperiment``."""
+    from .compare_orbit_multibody_figures import plot_gravity_experiment, plot_results
 
-    with_truth = {r: {**tr, "kepler": kepler_truth(p["mu"], orbit_elements(p), tr["bsm"].t_s)}
-                  for r, tr in trajectories.items()}
-    return plot_results(with_truth)
+    with_truth = {r: {**trajectories[r], "kepler": kepler_truth(p["mu"], orbit_elements(p), trajectories[r]["bsm"].t_s)}
+                  for r in REGIMES}
+    figs = plot_results(with_truth)
+    if experiments.has_experiments(trajectories):
+        figs.update(plot_gravity_experiment(experiments.combination_runs(p, trajectories), summary))
+    return figs
 
 
 def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     """The physics checks (``CheckFailed`` naming the check, the value and the bound): the
     compact regime agrees to its round-off floor, each engine follows Kepler to the RK4
-    bound, the extended regime's attitude difference dwarfs the compact floor, and at the
-    defaults it is Basilisk's 0.7944 rad."""
+    bound, the extended regime's attitude difference dwarfs the compact floor (with the
+    scenario's own gravity models), and at the defaults it is Basilisk's 0.7944 rad; then
+    the experiments (:func:`check_experiments`) when they ran."""
     c, e = summary["compact"], summary["extended"]
     steps_scale = max(1.0, (p["dt"] / 0.1) ** 4)  # RK4 truncation grows as dt^4
     n = int(horizon(p) // p["record_dt"]) + 1
@@ -121,12 +141,55 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     require("compact: cross-engine attitude [rad]", c["cross_engine_attitude_max_rad"], 1e-3)
     require("compact: BSM vs Kepler [m]", c["bsm_vs_kepler_max_m"], 2e-7 * steps_scale * p["n_orbits"] ** 1.5)
     require("extended: cross-engine CoM [m]", e["cross_engine_orbit_max_m"], 2e-5 * steps_scale)
-    require("extended attitude difference over 100 x the compact floor [rad]", e["cross_engine_attitude_max_rad"],
-            np.inf, above=100 * c["cross_engine_attitude_max_rad"])
+    if (p["mujoco_gravity"], p["bsm_gravity_gradient"]) == ("per_body", "none"):
+        require("extended attitude difference over 100 x the compact floor [rad]", e["cross_engine_attitude_max_rad"],
+                np.inf, above=100 * c["cross_engine_attitude_max_rad"])
     defaults = validate_parameters()
     if all(p[k] == defaults[k] for k in defaults if k not in ("results_dir", "save_timing", "timing_trials")):
         require("defaults: |extended attitude - 0.7944| [rad]", abs(e["cross_engine_attitude_max_rad"] - 0.7944), 0.01)
         require("defaults: extended cross-engine CoM [m]", e["cross_engine_orbit_max_m"], 2e-6)
+    if "gravity_experiment" in summary:
+        check_experiments(summary)
+
+
+def check_experiments(summary: dict[str, Any]) -> None:
+    """The checks of the gravity experiment and the floor ensemble.
+
+    The compact floor is the larger of the scenario's single draw and the ensemble's largest
+    draw (a round-off floor is a random draw: no one draw is the floor). Then:
+
+    1. every ensemble draw of the compact regime stays within the compact bound (1e-3 rad),
+       and the BSM's own one-ulp sensitivity is negligible (below 1e-9 rad): the floor is
+       MuJoCo's;
+    2. with MuJoCo's per-body gravity and no gradient torque on the BSM the extended
+       difference exceeds 100 x the compact floor; with uniform gravity in MuJoCo, or the
+       bodies' gradient torque on the BSM, it falls below 100 x the compact floor;
+    3. MuJoCo's angular momentum about its CoM changes by the integral of the bodies'
+       gravity-gradient torque (mismatch below 1 % of the change), the BSM's not at all;
+    4. in the com_relative frame the compact floor is below the inertial ensemble's median,
+       MuJoCo's one-ulp sensitivity there is below 1e-3 of the inertial one, and the two
+       frames agree on the extended regime within 10 x the compact floor.
+    """
+    ens, ge, gt = summary["compact_floor_ensemble"], summary["gravity_experiment"], summary["gravity_gradient_along_trajectory"]
+    floor = max(summary["compact"]["cross_engine_attitude_max_rad"], ens["max"])
+    require(f"compact floor ensemble ({ens['n']} one-ulp draws): largest draw [rad]", ens["max"], 1e-3)
+    require("compact floor ensemble: BSM one-ulp sensitivity, largest [rad]", ens["bsm_ulp_sensitivity_rad"]["max"], 1e-9)
+    require("gravity experiment (per_body, none): extended attitude over 100 x the compact floor [rad]",
+            ge["per_body+none"]["attitude_max_rad"], np.inf, above=100.0 * floor)
+    for name in ("uniform+none", "per_body+bodies"):
+        require(f"gravity experiment ({name.replace('+', ', ')}): extended attitude below 100 x the compact floor "
+                f"{floor:.3g} rad [rad]", ge[name]["attitude_max_rad"], 100.0 * floor)
+    change = gt["mujoco_momentum_change_max_kgm2ps"]
+    require("MuJoCo momentum change against the integrated gravity-gradient torque [kg m^2/s]",
+            gt["momentum_mismatch_max_kgm2ps"], 0.01 * change)
+    require("BSM momentum change (uniform gravity) [kg m^2/s]", gt["bsm_momentum_change_max_kgm2ps"], 0.01 * change)
+    cr = ge["com_relative"]
+    require("com_relative compact floor below the inertial ensemble median [rad]", cr["compact_floor_rad"], ens["median"])
+    if ge["mujoco_frame"] == "inertial":
+        require("com_relative one-ulp sensitivity below 1e-3 x the inertial one [rad]", cr["ulp_sensitivity_rad"]["max"],
+                1e-3 * ens["mujoco_ulp_sensitivity_rad"]["median"])
+    require("extended regime: MuJoCo inertial vs com_relative within 10 x the compact floor [rad]",
+            cr["extended_inertial_vs_com_relative_attitude_max_rad"], 10.0 * floor)
 
 
 def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None, **params):

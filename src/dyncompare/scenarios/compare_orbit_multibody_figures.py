@@ -53,3 +53,39 @@ def plot_results(trajectories: dict[str, dict[str, Trajectory]]) -> dict[str, An
     ax.legend()
     figs["regimes"] = fig
     return figs
+
+
+#: line style of each (mujoco_gravity + bsm_gravity_gradient) combination of the gravity experiment
+COMBINATION_STYLE = {
+    "per_body+none": ("-", "MuJoCo per-body gravity, BSM without gradient torque (the scenario)"),
+    "uniform+none": ("--", "MuJoCo uniform gravity at the CoM, BSM without gradient torque"),
+    "per_body+bodies": (":", "MuJoCo per-body gravity, BSM + torque of the bodies' CoMs"),
+    "per_body+system_inertia": ("-.", "MuJoCo per-body gravity, BSM + GravityGradientEffector torque"),
+}
+
+
+@project_style()
+def plot_gravity_experiment(combinations: dict[str, tuple[Trajectory, Trajectory]], summary: dict) -> dict[str, Any]:
+    """Figure ``gravityExperiment``: the extended-regime hub attitude difference of the four
+    combinations over time, with the compact floor ensemble (band: min to max; line: median)
+    and the compact floor in MuJoCo's com_relative frame for scale."""
+    fig, ax = new_figure(figsize=(7.5, 4.6))
+    t_end = 0.0
+    for name, (bsm, mj) in combinations.items():
+        style, text = COMBINATION_STYLE[name]
+        t_h = bsm.t_s / 3600.0
+        t_end = max(t_end, t_h[-1])
+        ax.semilogy(t_h, semilogy_floor(metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN)), style, lw=1.4,
+                    label=text)
+    floor = summary["compact_floor_ensemble"]
+    ax.axhspan(floor["min"], floor["max"], color=PALETTE["cross"], alpha=0.12,
+               label=f"compact floor, {floor['n']} one-ulp draws (min to max), inertial frame")
+    ax.axhline(floor["median"], color=PALETTE["cross"], lw=0.8, alpha=0.6)
+    cr = summary["gravity_experiment"]["com_relative"]["compact_floor_rad"]
+    ax.axhline(cr, color=PALETTE["mujoco"], lw=0.8, ls=(0, (1, 3)), label="compact floor, MuJoCo in the com_relative frame")
+    ax.set_xlim(0.0, t_end)
+    ax.set_xlabel("time [h]")
+    ax.set_ylabel("hub attitude difference, BSM vs MuJoCo [rad]")
+    ax.set_title("Extended regime: which gravity model makes the difference")
+    ax.legend(fontsize=7, loc="lower right")
+    return {"gravityExperiment": fig}
