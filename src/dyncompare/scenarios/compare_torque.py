@@ -7,6 +7,11 @@ MuJoCo's free-joint bias force is formed from the orbital velocity and carries r
 of order ``eps m |v|^2``, which leaves a ~1e-6 rad difference that does not shrink with dt.
 Each engine's inertial angular momentum is checked against
 ``H(t) = H0 + integral of [NB(t)] L_B dt`` taken along its own attitude history.
+
+The floor is one draw of a random process; :func:`experiment_cases` adds an ensemble of
+``floor_ensemble_draws`` initial rates one ulp apart (:mod:`.floors`) at dt, dt/2, dt/4 and
+dt/8 over a shorter horizon ``floor_ensemble_tf`` (MuJoCo only, orbiting and at rest), and
+MuJoCo orbiting in the ``com_relative`` frame, where the floor is gone.
 """
 
 from __future__ import annotations
@@ -17,10 +22,15 @@ import numpy as np
 
 from .. import metrics
 from ..attitude.momentum import analytic_momentum, cumulative_integral, momentum_error  # noqa: F401
+import dataclasses
+import math
+
 from ..case import Case, Inputs, InitialState, TimeGrid, as_gravity
+from ..case.options import EngineOptions
 from ..spacecraft import Hub, Spacecraft
 from . import common
 from .common import final_state_block, initial_orbit_state, orbit_elements, require, require_true
+from .floors import MAX_DRAWS, ensemble_stats, ulp_ensemble
 from .parameters import Param, common_parameters, validate
 
 NAME = "scenarioCompareTorque"
@@ -28,6 +38,10 @@ NAME = "scenarioCompareTorque"
 CASES = {"orbiting": "Orbiting", "at_rest": "At rest"}
 #: dt divisors of the MuJoCo motion floor study: dt, dt/2, dt/4
 DT_REFINEMENTS = (1, 2, 4)
+#: dt divisors of the floor ensemble: dt, dt/2, dt/4, dt/8
+FLOOR_REFINEMENTS = (1, 2, 4, 8)
+#: standard errors of the log-median difference allowed by the ensemble check
+CHECK_SIGMAS = 4.0
 TIMED = {case: (lambda label: lambda p: label)(label) for case, label in CASES.items()}
 TIMING_HEADER = "Case"
 
@@ -38,6 +52,10 @@ PARAMETERS: list[Param] = common_parameters(dt=0.1, record_dt=1.0) + [
     Param("torque_B", [0.2, -0.3, 0.4], "N m", "constant external torque, body frame", kind="list", length=3),
     Param("omega0_B", [0.02, -0.01, 0.03], "rad/s", "initial body rate (attitude identity)", kind="list", length=3),
     Param("tf", 600.0, "s", "horizon, a whole multiple of record_dt", low=0.0, low_open=True),
+    Param("floor_ensemble_draws", 16, "-", "one-ulp perturbations of omega0_B in the MuJoCo floor ensemble",
+          kind="int", low=2, high=MAX_DRAWS),
+    Param("floor_ensemble_tf", 150.0, "s", "horizon of each ensemble run (at most tf; shorter than tf to keep the "
+          "ensemble cheap), a whole multiple of record_dt", low=0.0, low_open=True),
 ]
 
 
@@ -45,11 +63,13 @@ def _check(p: dict[str, Any]) -> None:
     from ..spacecraft.description import check_inertia
 
     check_inertia("inertia_diag", p["inertia_diag"])
-    n = p["tf"] / p["record_dt"]
-    if round(n) < 1 or abs(n - round(n)) > 1e-9 * max(1.0, n):
-        raise ValueError(
-            f"parameter 'tf' = {p['tf']!r} is invalid: expected a whole multiple of record_dt = {p['record_dt']!r} s"
-        )
+    for name in ("tf", "floor_ensemble_tf"):
+        n = p[name] / p["record_dt"]
+        if round(n) < 1 or abs(n - round(n)) > 1e-9 * max(1.0, n):
+            raise ValueError(
+                f"parameter {name!r} = {p[name]!r} is invalid: expected a whole multiple of record_dt = "
+                f"{p['record_dt']!r} s"
+            )
 
 
 def validate_parameters(**params: Any) -> dict[str, Any]:
@@ -78,6 +98,62 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
         out.update({f"{m}_dt{k}": _case(p, m, p["dt"] / k, engines=("mujoco",)) for m in CASES})
     out["coasting"] = _case(p, "coasting", p["dt"], engines=("mujoco",))
     return out
+
+
+def ensemble_horizon(p: dict[str, Any]) -> float:
+    """Horizon of the floor ensemble runs [s]: ``floor_ensemble_tf``, at most ``tf``."""
+    return min(p["floor_ensemble_tf"], p["tf"])
+
+
+def _floor_label(k: int, j: int, motion: str) -> str:
+    return f"floor/dt{k}/ulp{j:02d}/{motion}"
+
+
+def experiment_cases(p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Case]:
+    """MuJoCo orbiting and at rest from each one-ulp perturbation of ``omega0_B`` at every
+    step of :data:`FLOOR_REFINEMENTS` over :func:`ensemble_horizon`; MuJoCo orbiting in the
+    ``com_relative`` frame at dt over the scenario's horizon."""
+    out = {}
+    tf = ensemble_horizon(p)
+    for k in FLOOR_REFINEMENTS:
+        grid = TimeGrid.from_horizon(p["dt"] / k, tf, p["record_dt"], horizon_name="floor_ensemble_tf")
+        for m in CASES:
+            base = cases[m]
+            for j, w in enumerate(ulp_ensemble(base.initial.omega_BN_B, p["floor_ensemble_draws"])):
+                out[_floor_label(k, j, m)] = base.replace(
+                    initial=dataclasses.replace(base.initial, omega_BN_B=w), grid=grid, engines=("mujoco",),
+                    name=_floor_label(k, j, m))
+    out["orbiting/mujoco/com_relative"] = cases["orbiting"].replace(
+        options=EngineOptions(mujoco_frame="com_relative"), engines=("mujoco",), name="orbiting/mujoco/com_relative")
+    return out
+
+
+def floor_ensemble_by_dt(p: dict[str, Any], trajectories: dict) -> dict[str, dict[str, Any]]:
+    """``{f"{dt:g}": ensemble_stats}`` of MuJoCo's orbiting-vs-at-rest attitude floor [rad]
+    (max over the ensemble horizon) per step of :data:`FLOOR_REFINEMENTS`."""
+    out = {}
+    for k in FLOOR_REFINEMENTS:
+        floors = []
+        for j in range(p["floor_ensemble_draws"]):
+            orb, rest = (trajectories[_floor_label(k, j, m)]["mujoco"] for m in CASES)
+            floors.append(metrics.attitude_difference(orb.sigma_BN, rest.sigma_BN).max())
+        out[f"{p['dt'] / k:g}"] = ensemble_stats(floors)
+    return out
+
+
+def log_median_standard_error(stats: dict[str, Any]) -> float:
+    """Standard error of ``log10(median)`` of an ensemble: ``1.2533 std(log10 values) / sqrt(n)``
+    (the median of ``n`` draws of a log-normal-like spread)."""
+    logs = np.log10(np.asarray(stats["values"], float))
+    return float(1.2533 * np.std(logs, ddof=1) / math.sqrt(len(logs)))
+
+
+def dt_exponent(by_dt: dict[str, dict[str, Any]]) -> float:
+    """Least-squares slope of ``log(median floor)`` against ``log(dt)``: 4 for RK4 truncation,
+    1/2 for a random walk of independent per-step rounding errors, 0 for a fixed error."""
+    dts = np.log10([float(k) for k in by_dt])
+    med = np.log10([b["median"] for b in by_dt.values()])
+    return float(np.polyfit(dts, med, 1)[0])
 
 
 def momentum(p: dict[str, Any], trajectories: dict) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray]]]:
@@ -126,6 +202,15 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
         "bias_roundoff_estimate_radps2": bias_roundoff_estimate(p),
         "mujoco_motion_attitude_max_rad_by_dt": {f"{dt:g}": float(a.max()) for dt, (_, a) in by_dt.items()},
     }
+    if "orbiting/mujoco/com_relative" in trajectories:  # the experiments (our engines only)
+        ensemble = floor_ensemble_by_dt(p, trajectories)
+        cr = trajectories["orbiting/mujoco/com_relative"]["mujoco"]
+        s.update({
+            "mujoco_motion_floor_ensemble_by_dt": ensemble,
+            "mujoco_motion_floor_ensemble_horizon_s": float(ensemble_horizon(p)),
+            "mujoco_motion_floor_dt_exponent": dt_exponent(ensemble),
+            "mujoco_com_relative_motion_attitude_max_rad": float(att(cr.sigma_BN, rest["mujoco"].sigma_BN).max()),
+        })
     for m in CASES:
         b, mj = trajectories[m]["bsm"], trajectories[m]["mujoco"]
         s[m] = {
@@ -140,7 +225,8 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
 
 
 def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
-    """Figures ``rate``, ``motionAttError``, ``attError``, ``momentum``."""
+    """Figures ``rate``, ``motionAttError``, ``attError``, ``momentum`` (the floor ensemble's
+    figure is :func:`.compare_torque_figures.plot_floor_ensemble`, drawn by the notebook)."""
     from .compare_torque_figures import plot_results
 
     main = {m: trajectories[m] for m in CASES}
@@ -152,8 +238,9 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
 
     1. the BSM's attitude and rate histories are bit-identical orbiting and at rest;
     2. MuJoCo's differ by a round-off amount, between 1e-10 and 1e-4 rad;
-    3. that amount does not shrink with the step: from dt to dt/4 it changes by less than a
-       factor 10 either way, where a truncation error would fall by a factor 256;
+    3. that amount is round-off, not truncation, judged on the ensemble of one-ulp draws
+       (:func:`check_floor_ensemble`); in the com_relative frame it is gone (below 1e-3 of
+       the ensemble median at dt);
     4. both engines' angular momentum follows the analytic H(t) within 1e-6 relative
        (scaled by (dt/0.1 s)^4 for coarser steps), and at rest within 1e-7.
     """
@@ -162,7 +249,7 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     require("MuJoCo orbiting vs at rest [rad]", summary["mujoco_motion_attitude_max_rad"], 1e-4, above=1e-10)
     require("MuJoCo coasting vs at rest [rad]", summary["mujoco_coasting_attitude_max_rad"], 1e-4, above=1e-10)
     floors = list(summary["mujoco_motion_attitude_max_rad_by_dt"].values())
-    require("MuJoCo floor ratio dt/4 : dt", floors[-1] / floors[0], 10.0, above=0.1)
+    check_floor_ensemble(summary)
     for f, dt in zip(floors, summary["mujoco_motion_attitude_max_rad_by_dt"]):
         require(f"MuJoCo orbiting vs at rest at dt = {dt} s [rad]", f, 1e-4, above=1e-10)
     rtol = 1e-6 * max(1.0, (p["dt"] / 0.1) ** 4)
@@ -171,6 +258,35 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
             require(f"{e} momentum error, {m}", summary[m][f"{e}_momentum_error_max"], rtol if m == "orbiting" else 0.1 * rtol)
     n = int(round(p["tf"] / p["record_dt"])) + 1
     require_true("sample count", summary["orbiting"]["n_samples"] == summary["at_rest"]["n_samples"] == n)
+
+
+def check_floor_ensemble(summary: dict[str, Any]) -> None:
+    """The floor is round-off, judged on the ensemble (``CheckFailed`` naming the check):
+
+    Every per-step rounding error is a fresh draw, so a round-off floor can fall with the
+    step at most like a random walk of them, ``sqrt(dt)`` (fewer, larger steps), and need not
+    fall at all; RK4 truncation falls as ``dt^4``. For each refinement ``k`` (dt/k against
+    dt) the ratio of the ensemble medians must lie between ``k^(-1/2) / F`` and ``F``, where
+    ``F = 10^(4 s)`` and ``s`` is the standard error of the difference of the two
+    log-medians, from the ensembles' own spread (:func:`log_median_standard_error`):
+    within four standard errors of the random-walk law below and of no change above. A
+    truncation error (ratio ``k^-4``) fails it. Each median lies in [1e-10, 1e-4] rad, and
+    MuJoCo in the com_relative frame is below 1e-3 of the median at dt.
+    """
+    by_dt = summary["mujoco_motion_floor_ensemble_by_dt"]
+    dts = list(by_dt)
+    ref = by_dt[dts[0]]
+    for dt in dts:
+        require(f"MuJoCo floor ensemble median at dt = {dt} s [rad]", by_dt[dt]["median"], 1e-4, above=1e-10)
+    for dt in dts[1:]:
+        k = float(dts[0]) / float(dt)
+        se = math.hypot(log_median_standard_error(ref), log_median_standard_error(by_dt[dt]))
+        band = 10.0 ** (CHECK_SIGMAS * se)
+        ratio = by_dt[dt]["median"] / ref["median"]
+        require(f"MuJoCo floor ensemble: median ratio dt/{k:g} : dt (bounds k^-1/2 / F, F; F = {band:.3g} from "
+                f"the spread)", ratio, band, above=k**-0.5 / band)
+    require("MuJoCo com_relative orbiting vs at rest, against 1e-3 x the ensemble median at dt [rad]",
+            summary["mujoco_com_relative_motion_attitude_max_rad"], 1e-3 * ref["median"])
 
 
 def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None, **params):

@@ -78,3 +78,26 @@ def plot_results(trajectories: dict[str, dict[str, Trajectory]], momentum: dict,
     ax.legend(fontsize=8)
     figs["momentum"] = fig
     return figs
+
+
+@project_style()
+def plot_floor_ensemble(by_dt: dict[str, dict[str, Any]], horizon_s: float):
+    """MuJoCo's orbiting-vs-at-rest floor of every one-ulp draw against the step (dots), the
+    ensemble median (line), and two laws through the median at the largest step: a random
+    walk of per-step rounding errors (``dt^(1/2)``) and RK4 truncation (``dt^4``)."""
+    import numpy as np
+
+    dts = np.array([float(k) for k in by_dt])
+    med = np.array([b["median"] for b in by_dt.values()])
+    fig, ax = new_figure()
+    for dt, b in zip(dts, by_dt.values()):
+        ax.loglog(np.full(b["n"], dt), b["values"], "o", color=PALETTE["mujoco"], ms=3, alpha=0.35)
+    ax.loglog(dts, med, "-o", color=PALETTE["mujoco"], lw=1.5, label=f"{LABELS['mujoco']}: median of each ensemble")
+    ax.loglog(dts, med[0] * (dts / dts[0]) ** 0.5, "--", color="black", lw=0.8,
+              label=r"random walk of per-step rounding, $\propto\Delta t^{1/2}$")
+    ax.loglog(dts, med[0] * (dts / dts[0]) ** 4, ":", color="black", lw=0.8, label=r"RK4 truncation, $\propto\Delta t^{4}$")
+    ax.set_xlabel("step dt [s]")
+    ax.set_ylabel("attitude difference, orbiting vs at rest [rad]")
+    ax.set_title(f"MuJoCo's floor, one dot per one-ulp draw ({horizon_s:g} s horizon)")
+    ax.legend(fontsize=8)
+    return fig
