@@ -177,13 +177,20 @@ def _attitude(a, b) -> np.ndarray:
     return metrics.attitude_difference(a.sigma_BN, b.sigma_BN)
 
 
+def _samples_per(fine, main) -> int:
+    """Fine samples per main sampling period (both grids start at t = 0)."""
+    if main.t_s.size < 2:
+        return 1
+    return int(round((main.t_s[1] - main.t_s[0]) / (fine.t_s[1] - fine.t_s[0])))
+
+
 def _on_main_samples(fine, main):
     """The finely recorded trajectory ``fine`` at the samples of ``main`` (a copy with only those)."""
-    step = int(round((fine.t_s.size - 1) / (main.t_s.size - 1))) if main.t_s.size > 1 else 1
-    picked = dataclasses.replace(fine, t_s=fine.t_s[::step], r_CN_N=fine.r_CN_N[::step], v_CN_N=fine.v_CN_N[::step],
-                                 sigma_BN=fine.sigma_BN[::step], omega_BN_B=fine.omega_BN_B[::step],
-                                 wheel_speeds=fine.wheel_speeds[::step], panel_theta=fine.panel_theta[::step],
-                                 panel_theta_dot=fine.panel_theta_dot[::step], extras={})
+    pick = slice(0, None, _samples_per(fine, main))
+    picked = dataclasses.replace(fine, t_s=fine.t_s[pick], r_CN_N=fine.r_CN_N[pick], v_CN_N=fine.v_CN_N[pick],
+                                 sigma_BN=fine.sigma_BN[pick], omega_BN_B=fine.omega_BN_B[pick],
+                                 wheel_speeds=fine.wheel_speeds[pick], panel_theta=fine.panel_theta[pick],
+                                 panel_theta_dot=fine.panel_theta_dot[pick], extras={})
     if not np.array_equal(picked.t_s, main.t_s):
         raise RuntimeError("the fine run's samples do not contain the main samples")
     return picked
@@ -277,7 +284,7 @@ def torque_along_trajectory(p: dict[str, Any], cases: dict[str, Case], trajector
     H = {e: diagnostics(case, trajectory(p, trajectories, "extended", e, EngineOptions("per_body", frame))).H_C_N
          for e in ("bsm", "mujoco")}
     dH_mj = H["mujoco"] - H["mujoco"][0]
-    every = int(round((fine.t_s.size - 1) / (dH_mj.shape[0] - 1)))  # fine samples per main sample
+    every = _samples_per(fine, scenario_pair[1])
     dH_on_main = dH[::every]
     norm = lambda a: np.linalg.norm(a, axis=1)  # noqa: E731
     return {
