@@ -305,3 +305,47 @@ def test_com_frame_carries_an_external_force_on_the_frame_origin():
             mujoco.mj_jacBodyCom(e.model, d, jac, None, i)
             a_com += e.model.body_mass[i] * (jac @ ydot[nq:nq + nv])
         assert np.linalg.norm(a_com) / M < 1e-12 * np.linalg.norm(F / M)
+
+
+def test_bodies_torque_covers_every_massive_body_of_mujoco_with_chains():
+    """A hub with two hinged chains (four segments each) in orbit: the BSM's ``bodies`` torque
+    (hub and every segment CoM) equals the torque about the system CoM of MuJoCo's own
+    per-body forces, ``sum (x_i - x_C) x m_i g(x_i)`` over its bodies' ``xipos``, and the
+    compiled path adds the same torque as the reference path."""
+    import mujoco
+
+    from dyncompare.attitude import mrp_to_dcm
+    from dyncompare.scenarios.common import initial_orbit_state
+    from dyncompare.spacecraft.chain import HingedChain
+
+    theta0 = np.array([math.radians(8.0), 0.05, -0.03, 0.02])  # [rad]
+    chains = tuple(HingedChain.from_array(name, 4, 60.0, 3.0, 600.0, 5.0, (x, 0.0, 0.0), np.eye(3), theta0=theta0)
+                   for name, x in (("plus", 0.8), ("minus", -0.8)))
+    sc = Spacecraft(Hub(600.0, np.diag([400.0, 380.0, 360.0])), chains=chains)
+    r0, v0 = initial_orbit_state()
+    case = Case(sc, InitialState(r0, v0, sigma_BN=np.array([0.1, -0.2, 0.3]), omega_BN_B=np.array([0.01, -0.02, 0.015])),
+                TimeGrid.from_horizon(1e-2, 0.1, 0.1), as_gravity(MU_EARTH),
+                options=EngineOptions(bsm_gravity_gradient="bodies"))
+    bsm = BsmEngine(case)
+    y = bsm.initial_state()
+    BN = mrp_to_dcm(y[6:9])
+    m, c, _, inertia, _ = bsm.mass_properties(y)
+    tau_B = bsm.gravity_gradient_B(y, BN, m, c, inertia)
+    mj = MujocoMultibodyEngine(case.replace(options=EngineOptions()))
+    d = mujoco.MjData(mj.model)
+    yq = mj.initial_state()
+    d.qpos[:] = yq[: mj.model.nq]
+    mujoco.mj_fwdPosition(mj.model, d)
+    masses = mj.model.body_mass[1:]
+    x = d.xipos[1:]
+    x_C = (masses[:, None] * x).sum(axis=0) / masses.sum()
+    from dyncompare.orbits.gravity import gravity_field
+
+    tau_N = sum(np.cross(xi - x_C, mi * (gravity_field(MU_EARTH, xi) - gravity_field(MU_EARTH, x_C)))
+                for mi, xi in zip(masses, x))
+    assert np.linalg.norm(tau_B) > 1e-4  # [N m] metres-long arrays in orbit
+    assert_allclose(tau_B, BN @ tau_N, rtol=0, atol=1e-7 * np.linalg.norm(tau_B))
+    ref, fast = bsm.state_derivative(0.0, y, False), bsm.state_derivative(0.0, y, True)
+    none = BsmEngine(case.replace(options=EngineOptions())).state_derivative(0.0, y, True)
+    assert np.abs(fast[9:12] - none[9:12]).max() > 1e-8
+    assert_allclose(fast, ref, rtol=1e-11, atol=1e-17)

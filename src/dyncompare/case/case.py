@@ -120,6 +120,9 @@ class Case:
                 raise ValueError(f"{name} = {value!r} is invalid: expected {n} finite numbers (one per "
                                  f"{'wheel' if name == 'wheel_speeds' else 'panel'})")
             fixed[name] = a
+        if self.gravity is not None and not np.any(fixed["r_CN_N"]):
+            raise ValueError("r_CN_N = [0, 0, 0] is invalid with gravity: the system CoM must be away from the "
+                             "gravitating origin [m]")
         object.__setattr__(self, "initial", InitialState(**fixed))
         inp = self.inputs
         if inp.wheel_torque.size != n_w or inp.hinge_torque.size != n_p or inp.wheel_torque_max.shape != (n_w,):
@@ -133,8 +136,8 @@ class Case:
         object.__setattr__(self, "engines", tuple(self.engines))
         if not isinstance(self.options, EngineOptions):
             raise ValueError(f"options = {self.options!r} is invalid: expected an EngineOptions")
-        if self.translational_only and (n_w or n_p or np.any(sc.hub.r_BcB_B)):
-            raise ValueError("translational_only requires a hub without wheels or panels and with r_BcB_B = 0")
+        if self.translational_only and (n_w or n_p or sc.chains or np.any(sc.hub.r_BcB_B)):
+            raise ValueError("translational_only requires a hub without wheels, panels or chains and with r_BcB_B = 0")
         if self.translational_only and not inp.is_constant:
             raise ValueError("translational_only cases take no inputs")
         from .cost import check_budget, check_stability  # noqa: PLC0415  (cost needs the model builders)
@@ -166,7 +169,8 @@ class Case:
         if self.translational_only:
             return {"bsm": 6, "mujoco": 6}
         n_w, n_p = len(sc.wheels), len(sc.panels)
-        return {"bsm": 12 + n_w + 2 * n_p, "mujoco": 7 + 6 + 2 * (n_w + n_p)}
+        n_s = sum(c.n_segments for c in sc.chains)  # chain joints: theta and theta_dot each
+        return {"bsm": 12 + n_w + 2 * n_p + 2 * n_s, "mujoco": 7 + 6 + 2 * (n_w + n_p + n_s)}
 
     def describe(self) -> str:
         """One line: parts, gravity, grid."""

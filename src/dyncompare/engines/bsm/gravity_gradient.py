@@ -5,8 +5,8 @@ about the CoM. Two torques can be added to the hub's rotational row ``v_rot`` (a
 the same about B as about C):
 
 ``bodies``
-    ``sum_i (r_i - c) x m_i g(r_i)`` over the lumped bodies (hub CoM, panel CoMs; the
-    balanced wheels carry no mass): what a per-body force model resolves (MuJoCo's
+    ``sum_i (r_i - c) x m_i g(r_i)`` over the lumped bodies (hub CoM, panel CoMs, every
+    chain segment's CoM; the balanced wheels carry no mass): what a per-body force model resolves (MuJoCo's
     ``xfrc_applied`` at every body CoM), i.e. the point-mass part of the gradient, and not
     the gradient acting within one body. Formed as ``sum_i (r_i - c) x m_i [BN] (g(r_i) -
     g(r_C))`` (the same value, since ``sum_i m_i (r_i - c) = 0``, without the cancellation
@@ -29,6 +29,7 @@ import numpy as np
 
 from ...jit import jit
 from ...orbits.gravity import point_mass_acceleration
+from .chain_kernel import W_R
 
 #: option value -> mode code of the compiled kernel (``flags[2]``)
 MODES = {"none": 0.0, "bodies": 1.0, "system_inertia": 2.0}
@@ -111,12 +112,14 @@ def _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, m_i, px, py, pz, v_rot):
 
 
 @jit(inline="always")
-def add_torque(mode, y, hub, panels, BN, c, inertia, m, v_rot):
+def add_torque(mode, y, hub, panels, n_w, chains, chain_work, BN, c, inertia, m, v_rot):
     """Add the gravity-gradient torque of ``mode`` (1: bodies, 2: system inertia) to ``v_rot``.
 
-    ``y`` is the BSM state (hub origin in ``y[0:3]``, panel angles after the wheels), ``hub``
-    and ``panels`` the packed model of :mod:`.kernel`, ``BN`` the stage's ``[BN]``, ``c`` the
-    system CoM from B, ``inertia`` the system inertia about B, ``m`` the system mass.
+    ``y`` is the BSM state (hub origin in ``y[0:3]``, panel angles after the ``n_w`` wheel
+    speeds), ``hub``, ``panels``, ``chains`` the packed model of :mod:`.kernel` and
+    ``chain_work`` its chain kinematics of this evaluation (segment CoMs in column ``W_R``),
+    ``BN`` the stage's ``[BN]``, ``c`` the system CoM from B, ``inertia`` the system inertia
+    about B, ``m`` the system mass.
     """
     mu = hub[16]
     if mu == 0.0:
@@ -128,7 +131,6 @@ def add_torque(mode, y, hub, panels, BN, c, inertia, m, v_rot):
     if mode == 1.0:
         gCx, gCy, gCz = point_mass_acceleration(mu, rCx, rCy, rCz)
         _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, hub[0], hub[1], hub[2], hub[3], v_rot)
-        n_w = y.shape[0] - 12 - 2 * panels.shape[0]
         for k in range(panels.shape[0]):
             p = panels[k]
             theta = y[12 + n_w + 2 * k]
@@ -140,6 +142,12 @@ def add_torque(mode, y, hub, panels, BN, c, inertia, m, v_rot):
             py = p[8] - d * (ct * p[11] - st * p[17])
             pz = p[9] - d * (ct * p[12] - st * p[18])
             _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, p[0], px, py, pz, v_rot)
+        for k in range(chains.shape[0]):
+            work = chain_work[k]
+            m_seg = chains[k, 1]
+            for i in range(int(chains[k, 0])):
+                _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, m_seg, work[i, W_R], work[i, W_R + 1],
+                           work[i, W_R + 2], v_rot)
         return
     r = math.sqrt(rCx * rCx + rCy * rCy + rCz * rCz)
     ux, uy, uz = rCx / r, rCy / r, rCz / r
