@@ -34,8 +34,6 @@ NAMED_CHANGES = {
                  "floor_ensemble_orbits")},
     **{("scenarioCompareOrbitMultibody", f"/{k}"): "new block: the gravity experiment and the floor ensemble"
        for k in ("compact_floor_ensemble", "gravity_experiment", "gravity_gradient_along_trajectory")},
-    **{("scenarioCompareTorque", f"/parameters/{k}"): "new notebook parameter (floor ensemble)"
-       for k in ("floor_ensemble_draws", "floor_ensemble_tf")},
     **{("scenarioCompareTorque", f"/{k}"): "new key: the floor ensemble per dt and MuJoCo in the com_relative frame"
        for k in ("mujoco_motion_floor_ensemble_by_dt", "mujoco_motion_floor_ensemble_horizon_s",
                  "mujoco_motion_floor_dt_exponent", "mujoco_com_relative_motion_attitude_max_rad")},

@@ -88,10 +88,11 @@ def test_dt_exponent_and_standard_error():
     assert tq.log_median_standard_error(s) == pytest.approx(1.2533 * np.std([-6.0, -5.0] * 8, ddof=1) / 4.0)
 
 
-def test_torque_ensemble_is_reproducible():
+def test_torque_ensemble_is_reproducible(monkeypatch):
     """Two separate runs of the ensemble give the same floors, bit for bit, and the draws
     differ from each other (each ulp is a different rounding history)."""
-    p = tq.validate_parameters(tf=5.0, floor_ensemble_draws=4)
+    monkeypatch.setattr(tq, "FLOOR_ENSEMBLE_DRAWS", 4)
+    p = tq.validate_parameters(tf=5.0)
     cases = tq.cases(p)
     runs = []
     for _ in range(2):
@@ -103,12 +104,12 @@ def test_torque_ensemble_is_reproducible():
     assert all(b["n"] == 4 and b["min"] > 0 for b in runs[0].values())
 
 
-def test_torque_ensemble_horizon_is_checked():
-    with pytest.raises(ValueError, match="floor_ensemble_tf"):
-        tq.validate_parameters(floor_ensemble_tf=1.5)  # not a multiple of record_dt
-    with pytest.raises(ValueError, match="floor_ensemble_draws"):
-        tq.validate_parameters(floor_ensemble_draws=40)
-    assert tq.ensemble_horizon(tq.validate_parameters(tf=20.0)) == 20.0
+def test_torque_ensemble_horizon_is_on_the_sampling_grid():
+    assert tq.ensemble_horizon(tq.validate_parameters()) == tq.FLOOR_ENSEMBLE_TF_S
+    assert tq.ensemble_horizon(tq.validate_parameters(tf=20.0)) == 20.0  # at most tf
+    assert tq.ensemble_horizon(tq.validate_parameters(record_dt=7.0, tf=700.0)) == 147.0  # whole record_dt steps
+    assert tq.ensemble_horizon(tq.validate_parameters(record_dt=200.0, tf=600.0)) == 200.0  # at least one
+    assert tq.FLOOR_ENSEMBLE_DRAWS >= 16
 
 
 # ---------------------------------------------------------------------- the multibody ensemble

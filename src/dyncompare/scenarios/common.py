@@ -104,6 +104,9 @@ class ScenarioResult:
         The runtime table, when timing was requested.
     files : list of Path
         Files written.
+    experiments : dict
+        ``{case: {engine: Trajectory}}`` of the scenario's experiment cases (our engines
+        only; summarized together with ``trajectories``).
     """
 
     params: dict
@@ -112,6 +115,7 @@ class ScenarioResult:
     figures: dict = field(default_factory=dict)
     runtime_csv: str | None = None
     files: list[Path] = field(default_factory=list)
+    experiments: dict = field(default_factory=dict)
 
 
 def final_state_block(traj: Trajectory, attitude: bool) -> dict[str, Any]:
@@ -222,11 +226,12 @@ def run(module, show_plots: bool = False, save_json: bool = False, save_timing: 
     """
     p = run_parameters(params, results_dir, save_timing, module.validate_parameters)
     cases = module.cases(p)
-    cases.update(experiment_cases(module, p, cases))
+    extra = experiment_cases(module, p, cases)
     trajectories = {label: run_case(case) for label, case in cases.items()}
-    result = ScenarioResult(p, trajectories)
-    result.summary = {**summary_header(module.NAME, p), **module.summarize(p, cases, trajectories)}
-    result.figures = module.figures(p, trajectories, result.summary)
+    result = ScenarioResult(p, trajectories, experiments={label: run_case(case) for label, case in extra.items()})
+    runs = {**trajectories, **result.experiments}
+    result.summary = {**summary_header(module.NAME, p), **module.summarize(p, {**cases, **extra}, runs)}
+    result.figures = module.figures(p, runs, result.summary)
     timing = None
     if p["save_timing"]:
         timing = [(row(p), bench_case(module.NAME, label, cases[label], p["timing_trials"]))

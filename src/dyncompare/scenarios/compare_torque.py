@@ -9,8 +9,8 @@ Each engine's inertial angular momentum is checked against
 ``H(t) = H0 + integral of [NB(t)] L_B dt`` taken along its own attitude history.
 
 The floor is one draw of a random process; :func:`experiment_cases` adds an ensemble of
-``floor_ensemble_draws`` initial rates one ulp apart (:mod:`.floors`) at dt, dt/2, dt/4 and
-dt/8 over a shorter horizon ``floor_ensemble_tf`` (MuJoCo only, orbiting and at rest), and
+:data:`FLOOR_ENSEMBLE_DRAWS` initial rates one ulp apart (:mod:`.floors`) at dt, dt/2, dt/4
+and dt/8 over a shorter horizon (:func:`ensemble_horizon`; MuJoCo only, orbiting and at rest), and
 MuJoCo orbiting in the ``com_relative`` frame, where the floor is gone.
 """
 
@@ -30,7 +30,7 @@ from ..case.options import EngineOptions
 from ..spacecraft import Hub, Spacecraft
 from . import common
 from .common import final_state_block, initial_orbit_state, orbit_elements, require, require_true
-from .floors import MAX_DRAWS, ensemble_stats, ulp_ensemble
+from .floors import ensemble_stats, ulp_ensemble
 from .parameters import Param, common_parameters, validate
 
 NAME = "scenarioCompareTorque"
@@ -52,24 +52,23 @@ PARAMETERS: list[Param] = common_parameters(dt=0.1, record_dt=1.0) + [
     Param("torque_B", [0.2, -0.3, 0.4], "N m", "constant external torque, body frame", kind="list", length=3),
     Param("omega0_B", [0.02, -0.01, 0.03], "rad/s", "initial body rate (attitude identity)", kind="list", length=3),
     Param("tf", 600.0, "s", "horizon, a whole multiple of record_dt", low=0.0, low_open=True),
-    Param("floor_ensemble_draws", 16, "-", "one-ulp perturbations of omega0_B in the MuJoCo floor ensemble",
-          kind="int", low=2, high=MAX_DRAWS),
-    Param("floor_ensemble_tf", 150.0, "s", "horizon of each ensemble run (at most tf; shorter than tf to keep the "
-          "ensemble cheap), a whole multiple of record_dt", low=0.0, low_open=True),
 ]
+#: one-ulp perturbations of omega0_B in the MuJoCo floor ensemble (of ``floors.MAX_DRAWS``)
+FLOOR_ENSEMBLE_DRAWS = 16
+#: horizon of each ensemble run [s], shorter than the scenario's to keep the ensemble cheap
+#: (:func:`ensemble_horizon`: at most tf, on the record_dt grid)
+FLOOR_ENSEMBLE_TF_S = 150.0
 
 
 def _check(p: dict[str, Any]) -> None:
     from ..spacecraft.description import check_inertia
 
     check_inertia("inertia_diag", p["inertia_diag"])
-    for name in ("tf", "floor_ensemble_tf"):
-        n = p[name] / p["record_dt"]
-        if round(n) < 1 or abs(n - round(n)) > 1e-9 * max(1.0, n):
-            raise ValueError(
-                f"parameter {name!r} = {p[name]!r} is invalid: expected a whole multiple of record_dt = "
-                f"{p['record_dt']!r} s"
-            )
+    n = p["tf"] / p["record_dt"]
+    if round(n) < 1 or abs(n - round(n)) > 1e-9 * max(1.0, n):
+        raise ValueError(
+            f"parameter 'tf' = {p['tf']!r} is invalid: expected a whole multiple of record_dt = {p['record_dt']!r} s"
+        )
 
 
 def validate_parameters(**params: Any) -> dict[str, Any]:
@@ -101,8 +100,10 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
 
 
 def ensemble_horizon(p: dict[str, Any]) -> float:
-    """Horizon of the floor ensemble runs [s]: ``floor_ensemble_tf``, at most ``tf``."""
-    return min(p["floor_ensemble_tf"], p["tf"])
+    """Horizon of the floor ensemble runs [s]: :data:`FLOOR_ENSEMBLE_TF_S` down to the record_dt
+    grid (at least one sampling period), at most ``tf``."""
+    n = max(1, math.floor(FLOOR_ENSEMBLE_TF_S / p["record_dt"] + 1e-9))
+    return min(n * p["record_dt"], p["tf"])
 
 
 def _floor_label(k: int, j: int, motion: str) -> str:
@@ -116,10 +117,10 @@ def experiment_cases(p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Cas
     out = {}
     tf = ensemble_horizon(p)
     for k in FLOOR_REFINEMENTS:
-        grid = TimeGrid.from_horizon(p["dt"] / k, tf, p["record_dt"], horizon_name="floor_ensemble_tf")
+        grid = TimeGrid.from_horizon(p["dt"] / k, tf, p["record_dt"], horizon_name="tf")
         for m in CASES:
             base = cases[m]
-            for j, w in enumerate(ulp_ensemble(base.initial.omega_BN_B, p["floor_ensemble_draws"])):
+            for j, w in enumerate(ulp_ensemble(base.initial.omega_BN_B, FLOOR_ENSEMBLE_DRAWS)):
                 out[_floor_label(k, j, m)] = base.replace(
                     initial=dataclasses.replace(base.initial, omega_BN_B=w), grid=grid, engines=("mujoco",),
                     name=_floor_label(k, j, m))
@@ -134,7 +135,7 @@ def floor_ensemble_by_dt(p: dict[str, Any], trajectories: dict) -> dict[str, dic
     out = {}
     for k in FLOOR_REFINEMENTS:
         floors = []
-        for j in range(p["floor_ensemble_draws"]):
+        for j in range(FLOOR_ENSEMBLE_DRAWS):
             orb, rest = (trajectories[_floor_label(k, j, m)]["mujoco"] for m in CASES)
             floors.append(metrics.attitude_difference(orb.sigma_BN, rest.sigma_BN).max())
         out[f"{p['dt'] / k:g}"] = ensemble_stats(floors)
