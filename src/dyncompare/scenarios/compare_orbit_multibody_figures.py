@@ -78,12 +78,15 @@ def plot_gravity_experiment(combinations: dict[str, tuple[Trajectory, Trajectory
         ax.semilogy(t_h, semilogy_floor(metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN)), style, lw=1.4,
                     label=text)
     floor = summary["compact_floor_ensemble"]
-    ax.axhspan(floor["min"], floor["max"], color=PALETTE["cross"], alpha=0.12,
-               label=f"compact floor, {floor['n']} one-ulp draws (min to max), inertial frame")
-    ax.axhline(floor["median"], color=PALETTE["cross"], lw=0.8, alpha=0.6)
+    h_ens = floor["horizon_s"] / 3600.0
+    ax.fill_between([0.0, h_ens], floor["min"], floor["max"], color=PALETTE["cross"], alpha=0.15, lw=0,
+                    label=f"compact floor, {floor['n']} one-ulp draws over {h_ens:.2g} h (min to max; line: median)")
+    ax.plot([0.0, h_ens], [floor["median"]] * 2, color=PALETTE["cross"], lw=0.8, alpha=0.7)
     cr = summary["gravity_experiment"]["com_relative"]["compact_floor_rad"]
-    ax.axhline(cr, color=PALETTE["mujoco"], lw=0.8, ls=(0, (1, 3)), label="compact floor, MuJoCo in the com_relative frame")
+    ax.axhline(cr, color=PALETTE["mujoco"], lw=0.8, ls=(0, (1, 3)),
+               label="compact floor over the horizon, MuJoCo in the com_relative frame")
     ax.set_xlim(0.0, t_end)
+    ax.set_ylim(bottom=0.1 * cr)
     ax.set_xlabel("time [h]")
     ax.set_ylabel("hub attitude difference, BSM vs MuJoCo [rad]")
     ax.set_title("Extended regime: which gravity model makes the difference")
