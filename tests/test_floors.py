@@ -133,10 +133,11 @@ def test_multibody_ensemble_is_reproducible(short_multibody):
 
 def test_multibody_experiment_checks_can_fail(short_multibody):
     s = short_multibody.summary
-    mb.check_experiments(s)  # holds on a short horizon too
+    mb.check_experiments(s, short_multibody.params)  # holds on a short horizon too
     for path, value, match in [
         (("gravity_experiment", "uniform+none", "attitude_max_rad"), 0.5, "uniform, none"),
-        (("gravity_experiment", "per_body+bodies", "attitude_max_rad"), 0.5, "per_body, bodies"),
+        (("gravity_experiment", "per_body+bodies", "attitude_max_rad"), 1e-3, "per_body, bodies"),
+        (("gravity_experiment", "per_body+none", "attitude_max_rad"), 1e-6, "per_body, none"),
         (("gravity_gradient_along_trajectory", "momentum_mismatch_max_kgm2ps"), 1.0, "momentum change"),
         (("gravity_experiment", "com_relative", "compact_floor_rad"), 1.0, "com_relative compact floor"),
         (("compact_floor_ensemble", "max"), 0.01, "largest draw"),
@@ -147,4 +148,4 @@ def test_multibody_experiment_checks_can_fail(short_multibody):
             block = block[key]
         block[path[-1]] = value
         with pytest.raises(CheckFailed, match=match):
-            mb.check_experiments(bad)
+            mb.check_experiments(bad, short_multibody.params)

@@ -128,17 +128,20 @@ def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, A
 
 def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     """The physics checks (``CheckFailed`` naming the check, the value and the bound): the
-    compact regime agrees to its round-off floor, each engine follows Kepler to the RK4
-    bound, the extended regime's attitude difference dwarfs the compact floor (with the
-    scenario's own gravity models), and at the defaults it is Basilisk's 0.7944 rad; then
-    the experiments (:func:`check_experiments`) when they ran."""
+    compact regime agrees to its round-off floor (unless the BSM carries the full-inertia
+    gradient torque, which turns the hub's own inertia: then the regimes' physics differ),
+    each engine follows Kepler to the RK4 bound, the extended regime's attitude difference
+    dwarfs the compact floor (with per-body MuJoCo gravity and no BSM gradient torque), and
+    at the defaults it is Basilisk's 0.7944 rad; then the experiments
+    (:func:`check_experiments`) when they ran."""
     c, e = summary["compact"], summary["extended"]
     steps_scale = max(1.0, (p["dt"] / 0.1) ** 4)  # RK4 truncation grows as dt^4
     n = int(horizon(p) // p["record_dt"]) + 1
     common.require_true("sample count", c["n_samples"] == e["n_samples"] == n)
     require("compact: cross-engine CoM [m]", c["cross_engine_orbit_max_m"], 1e-6 * steps_scale)
-    require("compact: cross-engine wheel speed [rad/s]", c["cross_engine_wheel_speed_max_radps"], 1e-6)
-    require("compact: cross-engine attitude [rad]", c["cross_engine_attitude_max_rad"], 1e-3)
+    if p["bsm_gravity_gradient"] != "system_inertia":  # else the BSM turns the hub's own inertia, MuJoCo does not
+        require("compact: cross-engine wheel speed [rad/s]", c["cross_engine_wheel_speed_max_radps"], 1e-6)
+        require("compact: cross-engine attitude [rad]", c["cross_engine_attitude_max_rad"], 1e-3)
     require("compact: BSM vs Kepler [m]", c["bsm_vs_kepler_max_m"], 2e-7 * steps_scale * p["n_orbits"] ** 1.5)
     require("extended: cross-engine CoM [m]", e["cross_engine_orbit_max_m"], 2e-5 * steps_scale)
     if (p["mujoco_gravity"], p["bsm_gravity_gradient"]) == ("per_body", "none"):
@@ -149,47 +152,64 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
         require("defaults: |extended attitude - 0.7944| [rad]", abs(e["cross_engine_attitude_max_rad"] - 0.7944), 0.01)
         require("defaults: extended cross-engine CoM [m]", e["cross_engine_orbit_max_m"], 2e-6)
     if "gravity_experiment" in summary:
-        check_experiments(summary)
+        check_experiments(summary, p)
 
 
-def check_experiments(summary: dict[str, Any]) -> None:
+def check_experiments(summary: dict[str, Any], p: dict[str, Any]) -> None:
     """The checks of the gravity experiment and the floor ensemble.
 
-    The compact floor is the larger of the scenario's single draw and the ensemble's largest
-    draw (a round-off floor is a random draw: no one draw is the floor). Then:
+    A round-off floor is a random draw: the compact floor of the parameters' MuJoCo frame is
+    the larger of the experiment's single run (BSM without gradient torque against MuJoCo
+    with per-body gravity) and the ensemble's largest draw, and the inertial frame's floor
+    (the gyroscopic-bias floor) the larger of the inertial single run and, when the
+    ensemble ran inertial, its largest draw. The ensemble is a floor unless the scenario's
+    own BSM carries the full-inertia gradient torque (``bsm_gravity_gradient =
+    "system_inertia"`` turns the hub's own inertia, which MuJoCo does not: the compact
+    regime is then not the same physics in the two engines, and its checks are skipped).
+    Then:
 
     1. every ensemble draw of the compact regime stays within the compact bound (1e-3 rad),
        and the BSM's own one-ulp sensitivity is negligible (below 1e-9 rad): the floor is
        MuJoCo's;
     2. with MuJoCo's per-body gravity and no gradient torque on the BSM the extended
-       difference exceeds 100 x the compact floor; with uniform gravity in MuJoCo, or the
-       bodies' gradient torque on the BSM, it falls below 100 x the compact floor;
+       difference exceeds 100 x the inertial floor; with uniform gravity in MuJoCo it falls
+       below 100 x the compact floor; with the bodies' gradient torque on the BSM below a
+       thousandth of the first (the torque of the bodies' CoMs is all but that of Part B);
     3. MuJoCo's angular momentum about its CoM changes by the integral of the bodies'
        gravity-gradient torque (mismatch below 1 % of the change), the BSM's not at all;
-    4. in the com_relative frame the compact floor is below the inertial ensemble's median,
-       MuJoCo's one-ulp sensitivity there is below 1e-3 of the inertial one, and the two
-       frames agree on the extended regime within 10 x the compact floor.
+    4. the two MuJoCo frames agree on the extended regime within 10 x the inertial floor;
+       with the ensemble in the inertial frame, the com_relative compact floor is below the
+       ensemble's median and MuJoCo's one-ulp sensitivity there below 1e-3 of the inertial one.
     """
     ens, ge, gt = summary["compact_floor_ensemble"], summary["gravity_experiment"], summary["gravity_gradient_along_trajectory"]
-    floor = max(summary["compact"]["cross_engine_attitude_max_rad"], ens["max"])
-    require(f"compact floor ensemble ({ens['n']} one-ulp draws): largest draw [rad]", ens["max"], 1e-3)
-    require("compact floor ensemble: BSM one-ulp sensitivity, largest [rad]", ens["bsm_ulp_sensitivity_rad"]["max"], 1e-9)
-    require("gravity experiment (per_body, none): extended attitude over 100 x the compact floor [rad]",
-            ge["per_body+none"]["attitude_max_rad"], np.inf, above=100.0 * floor)
-    for name in ("uniform+none", "per_body+bodies"):
-        require(f"gravity experiment ({name.replace('+', ', ')}): extended attitude below 100 x the compact floor "
-                f"{floor:.3g} rad [rad]", ge[name]["attitude_max_rad"], 100.0 * floor)
+    cr = ge["com_relative"]
+    inertial = ge["mujoco_frame"] == "inertial"
+    is_floor = p["bsm_gravity_gradient"] != "system_inertia"
+    single = cr["compact_bsm_vs_inertial_attitude_max_rad"] if inertial else cr["compact_floor_rad"]
+    floor = max(single, ens["max"] if is_floor else 0.0)
+    inertial_floor = max(cr["compact_bsm_vs_inertial_attitude_max_rad"], ens["max"] if inertial and is_floor else 0.0)
+    if is_floor:
+        require(f"compact floor ensemble ({ens['n']} one-ulp draws): largest draw [rad]", ens["max"], 1e-3)
+        require("compact floor ensemble: BSM one-ulp sensitivity, largest [rad]", ens["bsm_ulp_sensitivity_rad"]["max"],
+                1e-9)
+    part_b = ge["per_body+none"]["attitude_max_rad"]
+    require(f"gravity experiment (per_body, none): extended attitude over 100 x the inertial floor {inertial_floor:.3g} "
+            "rad [rad]", part_b, np.inf, above=100.0 * inertial_floor)
+    require(f"gravity experiment (uniform, none): extended attitude below 100 x the compact floor {floor:.3g} rad [rad]",
+            ge["uniform+none"]["attitude_max_rad"], 100.0 * floor)
+    require(f"gravity experiment (per_body, bodies): extended attitude below 1e-3 x that of (per_body, none) "
+            f"{part_b:.4g} rad [rad]", ge["per_body+bodies"]["attitude_max_rad"], 1e-3 * part_b)
     change = gt["mujoco_momentum_change_max_kgm2ps"]
     require("MuJoCo momentum change against the integrated gravity-gradient torque [kg m^2/s]",
             gt["momentum_mismatch_max_kgm2ps"], 0.01 * change)
     require("BSM momentum change (uniform gravity) [kg m^2/s]", gt["bsm_momentum_change_max_kgm2ps"], 0.01 * change)
-    cr = ge["com_relative"]
-    require("com_relative compact floor below the inertial ensemble median [rad]", cr["compact_floor_rad"], ens["median"])
-    if ge["mujoco_frame"] == "inertial":
+    require("extended regime: MuJoCo inertial vs com_relative within 10 x the inertial floor [rad]",
+            cr["extended_inertial_vs_com_relative_attitude_max_rad"], 10.0 * inertial_floor)
+    if inertial and is_floor:
+        require("com_relative compact floor below the inertial ensemble median [rad]", cr["compact_floor_rad"],
+                ens["median"])
         require("com_relative one-ulp sensitivity below 1e-3 x the inertial one [rad]", cr["ulp_sensitivity_rad"]["max"],
                 1e-3 * ens["mujoco_ulp_sensitivity_rad"]["median"])
-    require("extended regime: MuJoCo inertial vs com_relative within 10 x the compact floor [rad]",
-            cr["extended_inertial_vs_com_relative_attitude_max_rad"], 10.0 * floor)
 
 
 def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None, **params):
