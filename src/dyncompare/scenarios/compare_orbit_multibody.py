@@ -181,7 +181,8 @@ def check_experiments(summary: dict[str, Any], p: dict[str, Any]) -> None:
        with the ensemble in the inertial frame, the com_relative compact floor is below the
        ensemble's median and MuJoCo's one-ulp sensitivity there below 1e-3 of the inertial one.
     """
-    ens, ge, gt = summary["compact_floor_ensemble"], summary["gravity_experiment"], summary["gravity_gradient_along_trajectory"]
+    ens, ge = summary["compact_floor_ensemble"], summary["gravity_experiment"]
+    gt = summary["gravity_gradient_along_trajectory"]
     cr = ge["com_relative"]
     inertial = ge["mujoco_frame"] == "inertial"
     is_floor = p["bsm_gravity_gradient"] != "system_inertia"

@@ -206,7 +206,8 @@ class BsmEngine(Engine):
         for e in self.effectors:
             e.derivatives(y, rddot_B_back, omega_dot, ydot)
 
-    def gravity_gradient_B(self, y: np.ndarray, BN: np.ndarray, m: float, c: np.ndarray, inertia: np.ndarray) -> np.ndarray:
+    def gravity_gradient_B(self, y: np.ndarray, BN: np.ndarray, m: float, c: np.ndarray,
+                           inertia: np.ndarray) -> np.ndarray:
         """The gravity-gradient torque of the case option [N m], B axes (:mod:`.gravity_gradient`):
         over the hub and panel CoMs (``bodies``) or from the system inertia about the CoM
         (``system_inertia``); ``inertia`` is the system inertia about B."""

@@ -375,7 +375,8 @@ class MujocoMultibodyEngine(_MujocoEngine):
             panel_theta=qpos[:, self._panel_q].copy(),
             panel_theta_dot=qvel[:, self._panel_v].copy(),
             mrp_switches=int(switches),
-            extras={"r_BN_N": self._in_N(qpos[:, h_q : h_q + 3], r_O), "v_BN_N": self._in_N(qvel[:, h_v : h_v + 3], v_O),
+            extras={"r_BN_N": self._in_N(qpos[:, h_q : h_q + 3], r_O),
+                    "v_BN_N": self._in_N(qvel[:, h_v : h_v + 3], v_O),
                     **({"chain_theta": qpos[:, self._chain_q].copy(), "chain_theta_dot": qvel[:, self._chain_v].copy()}
                        if self.sc.chains else {})},
         )

@@ -22,7 +22,8 @@ floating-point operations, so they produce bit-identical derivatives:
 5. ``qpos' = qvel`` for Euclidean entries, ``q' = q (x) (0, omega_B) / 2`` for each
    quaternion, ``qvel' = qacc``.
 
-The state is ``y = [qpos (nq), qvel (nv)]`` (``+ [r_O (3), v_O (3)]`` in the ``com_relative`` frame). The kernels see the model through index
+The state is ``y = [qpos (nq), qvel (nv)]`` (``+ [r_O (3), v_O (3)]`` in the ``com_relative``
+frame). The kernels see the model through index
 arrays (see :class:`KernelLayout`), so the point-mass (slide joints) and the multibody
 (free joint + hinges) engines share them.
 
