@@ -88,6 +88,8 @@ BY_MODULE = {
     "test_invariants": "physics",
     "test_torque_rwpanels": "physics",
     "test_sweep": "physics",
+    "test_gravity_options": "physics",
+    "test_floors": "physics",
 }
 
 _CATEGORY = pytest.StashKey[dict]()  # nodeid -> category

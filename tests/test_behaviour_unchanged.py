@@ -28,6 +28,15 @@ NAMED_CHANGES = {
     ("scenarioCompareRwPanels", "/near_massless_wheels/panel_angle_error_max_rad"): (
         "new key: the same for the near-massless-wheel diagnostic"
     ),
+    # issue 12 items 5-6 (experiments branch): new keys only, every existing value unchanged
+    **{("scenarioCompareOrbitMultibody", f"/parameters/{k}"): "new notebook parameter (engine options, floor ensemble)"
+       for k in ("mujoco_gravity", "bsm_gravity_gradient", "mujoco_frame", "floor_ensemble_draws",
+                 "floor_ensemble_orbits")},
+    **{("scenarioCompareOrbitMultibody", f"/{k}"): "new block: the gravity experiment and the floor ensemble"
+       for k in ("compact_floor_ensemble", "gravity_experiment", "gravity_gradient_along_trajectory")},
+    **{("scenarioCompareTorque", f"/{k}"): "new key: the floor ensemble per dt and MuJoCo in the com_relative frame"
+       for k in ("mujoco_motion_floor_ensemble_by_dt", "mujoco_motion_floor_ensemble_horizon_s",
+                 "mujoco_motion_floor_dt_exponent", "mujoco_com_relative_motion_attitude_max_rad")},
 }
 IGNORED = {"provenance", "results_dir"}  # the run's environment and output folder
 

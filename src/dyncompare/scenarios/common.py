@@ -108,6 +108,9 @@ class ScenarioResult:
         The unrounded medians of the runtime table (``<scenario>_runtime.json`` beside the
         CSV, which rounds them to four decimals): ``{"header", "rows": [{"case", "bsm_s",
         "mujoco_s", "steps", "trials"}]}``.
+    experiments : dict
+        ``{case: {engine: Trajectory}}`` of the scenario's experiment cases (our engines
+        only; summarized together with ``trajectories``).
     """
 
     params: dict
@@ -117,6 +120,7 @@ class ScenarioResult:
     runtime_csv: str | None = None
     files: list[Path] = field(default_factory=list)
     runtime_medians: dict | None = None
+    experiments: dict = field(default_factory=dict)
 
 
 def final_state_block(traj: Trajectory, attitude: bool) -> dict[str, Any]:
@@ -199,6 +203,14 @@ def bench(module, regime: str | None = None, trials: int = 5, **params: Any) -> 
     return bench_case(module.NAME, regime, module.cases(p)[label], trials)
 
 
+def experiment_cases(module, p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Case]:
+    """The scenario's experiments (``module.experiment_cases(p, cases)``, if it has any):
+    cases our engines run beyond the scenario's own (engine options, ensembles of one-ulp
+    perturbations), summarized by the same ``summarize``; not cases for Basilisk's engines."""
+    extra = getattr(module, "experiment_cases", None)
+    return {} if extra is None else extra(p, cases)
+
+
 def run(module, show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None,
         **params: Any) -> ScenarioResult:
     """Run a scenario module: parameters -> ``module.cases`` -> every case on its engines ->
@@ -223,10 +235,12 @@ def run(module, show_plots: bool = False, save_json: bool = False, save_timing: 
     """
     p = run_parameters(params, results_dir, save_timing, module.validate_parameters)
     cases = module.cases(p)
+    extra = experiment_cases(module, p, cases)
     trajectories = {label: run_case(case) for label, case in cases.items()}
-    result = ScenarioResult(p, trajectories)
-    result.summary = {**summary_header(module.NAME, p), **module.summarize(p, cases, trajectories)}
-    result.figures = module.figures(p, trajectories, result.summary)
+    result = ScenarioResult(p, trajectories, experiments={label: run_case(case) for label, case in extra.items()})
+    runs = {**trajectories, **result.experiments}
+    result.summary = {**summary_header(module.NAME, p), **module.summarize(p, {**cases, **extra}, runs)}
+    result.figures = module.figures(p, runs, result.summary)
     timing = None
     if p["save_timing"]:
         timing = [(row(p), bench_case(module.NAME, label, cases[label], p["timing_trials"]))

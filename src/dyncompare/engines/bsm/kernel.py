@@ -9,7 +9,8 @@ The model is packed into float64 arrays (:func:`pack`):
   ``a_theta (3), b_theta (3), c_theta``), so an evaluation allocates nothing;
 * ``inp``: the inputs held over the current step ``[wheel torques (n_w), hinge torques
   (n_p), force (3), torque_B (3)]``, latched by :func:`pre_step` from the schedule
-  ``in_t`` (K,), ``in_v`` (K, n_w + n_p + 6); ``flags = [has_force, force_in_N]``;
+  ``in_t`` (K,), ``in_v`` (K, n_w + n_p + 6); ``flags = [has_force, force_in_N,
+  gravity-gradient mode]`` (the mode of :data:`.gravity_gradient.MODES`);
 * ``chains``: one row per hinged chain, :func:`.chain_kernel.pack_chain`'s parameters
   followed by the state offset of its ``theta_0``; ``chain_work`` (n_chains, N_max,
   ``WORK_COLS``) its scratch (the O(N) recursion of :mod:`.chain_kernel`).
@@ -28,6 +29,7 @@ import numpy as np
 from ...jit import jit
 from ...orbits.gravity import point_mass_acceleration
 from . import chain_kernel as ck
+from . import gravity_gradient
 
 HUB_SIZE = 17
 WHEEL_SIZE = 5
@@ -59,7 +61,8 @@ def pack(engine) -> tuple:
     vecs = np.zeros((16, 3))
     pan = np.zeros((max(len(sc.panels), 1), 7))
     inp = engine.input_values[0].copy()
-    flags = np.array([float(engine.has_force), float(engine.force_frame_N)])
+    flags = np.array([float(engine.has_force), float(engine.force_frame_N),
+                      gravity_gradient.MODES[engine.case.options.bsm_gravity_gradient]])
     chains, chain_work = pack_chains(sc.chains, engine.chain_offsets)
     return (hub, wheels, panels, mats, vecs, pan, inp, engine.input_times.copy(), engine.input_values.copy(), flags,
             chains, chain_work)
@@ -417,6 +420,8 @@ def rhs(t, y, args, ydot):
     _cross(c, g_B, f)
     for i in range(3):
         v_rot[i] += -tmp2[i] - tmp[i] + f[i] + inp[n_w + n_p + 3 + i]
+    if flags[2] != 0.0:  # case option bsm_gravity_gradient
+        gravity_gradient.add_torque(flags[2], y, hub, panels, n_w, chains, chain_work, BN, c, inertia, m, v_rot)
     # Schur complement solve
     _inv3(A, Ainv)
     _matmul(Cm, Ainv, T1)  # C A^-1
