@@ -59,7 +59,7 @@ def runtime_table(csv_path: Path, *, book: bool = False) -> str:
 
 
 # ----------------------------------------------------------------------------- book form
-#: header of a scenario runtime CSV after its first column (the contract of scenarios.md)
+#: header of a scenario runtime CSV after its first column (the contract; :ref:`runtime protocol <conventions-runtime>`)
 SCENARIO_RUNTIME_HEADER = ["BSM [s]", "MuJoCo [s]", "Speedup (BSM/MuJoCo)"]
 #: the inverse ratio the book shows beside ``Speedup (BSM/MuJoCo)``
 INVERSE_RATIO_HEADER = "MuJoCo/BSM"

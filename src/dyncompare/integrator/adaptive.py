@@ -1,7 +1,7 @@
 """Adaptive propagation with an embedded pair, Basilisk's semantics.
 
-This reproduces ``svIntegratorAdaptiveRungeKutta::integrate`` (series.md, "The integrator
-family"), one call per macro step (the task period ``macro_h``):
+This reproduces ``svIntegratorAdaptiveRungeKutta::integrate`` (the integrator family of
+Basilisk's series), one call per macro step (the task period ``macro_h``):
 
 1. ``pre_step(t_k, y, args)`` once (inputs latched for the whole macro step);
 2. the first trial step is the full ``macro_h`` (the step size is not carried across

@@ -1,7 +1,7 @@
 """One explicit Runge-Kutta step driven by a Butcher tableau, Basilisk's arithmetic.
 
-The arithmetic is ``svIntegratorRungeKutta::propagateStateWithKVectors`` (physics.md
-section 8): for a stage ``i`` (or a solution with weights ``w``) the increment is
+The arithmetic is ``svIntegratorRungeKutta::propagateStateWithKVectors`` (:ref:`RK4
+arithmetic <equations-rk4>`): for a stage ``i`` (or a solution with weights ``w``) the increment is
 ``(((k_j1 a_ij1 + k_j2 a_ij2) + k_j3 a_ij3) + ...)``, summed left to right over the
 **nonzero** coefficients only (an exact zero is skipped, not multiplied: ``0 * k + x``
 is not ``x`` when ``k`` is inf/nan or ``x`` is -0.0), and only then multiplied by ``h``

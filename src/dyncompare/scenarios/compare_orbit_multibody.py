@@ -90,7 +90,7 @@ def gravity_gradient_rate_estimate(case: Case, a: float) -> float:
 
 
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
-    """The gravity-gradient estimate and, per regime, the metrics of scenarios.md; then the
+    """The gravity-gradient estimate and, per regime, the metrics of the scenario contract; then the
     experiments' blocks when they ran (``compact_floor_ensemble``, ``gravity_experiment``,
     ``gravity_gradient_along_trajectory``)."""
     s: dict[str, Any] = {"gravity_gradient_rate_estimate_radps2": gravity_gradient_rate_estimate(
