@@ -19,6 +19,10 @@ Options (both reproduce Basilisk facts, see the design note):
     Basilisk's thruster computes its mass flow from the thrust state of the previous
     derivative call, so the very first evaluation of a run sees zero mass flow while the
     thrust is on. True reproduces that; False (default) uses the flow of the current thrust.
+``update_only``
+    True (default, Basilisk ``FuelTank`` default ``updateOnly``): the masses deplete but the
+    equations of motion take every mass rate as zero (no ``-2 m' (c' + w x c)``, no
+    ``-m' c / m^2`` in ``c'``, no tank depletion torque); False: those terms are added.
 ``tank_inertia_rate``
     ``"full"`` (default): the tank's inertia rate about B includes the parallel-axis term
     ``m_T' (r.r I - r r^T)``; ``"central"``: only ``(2/5) m_T' R^2 I`` (Basilisk before its
@@ -51,6 +55,7 @@ class TankEffector:
         self.m0 = sc.load_mass
         self.full = inertia_rate == "full"
         self.mdot = 0.0  # set by the model before contributions
+        self.dynamics_mdot = 0.0  # the rate the equations of motion use (0 when update-only)
 
     def state_names(self):
         return ["m_tank"]
@@ -68,7 +73,7 @@ class TankEffector:
         return m, self.r, _Z3, I, _Z33
 
     def contributions(self, y, sigma, omega, g_N, BN):
-        md = self.mdot
+        md = self.dynamics_mdot
         I_prime = 0.4 * md * self.R**2 * np.eye(3)
         if self.full:
             I_prime = I_prime + md * (self.r @ self.r * np.eye(3) - np.outer(self.r, self.r))
@@ -250,10 +255,12 @@ class VarMassBsm:
     first_stage_zero_flow : bool
         Reproduce Basilisk's one-evaluation lag of the thruster mass flow (module docstring).
     tank_inertia_rate : {"full", "central"}
+    update_only : bool
+        Basilisk's ``updateOnly`` (module docstring).
     """
 
     def __init__(self, sc: VarMassSpacecraft, mu: float = 0.0, *, first_stage_zero_flow: bool = False,
-                 tank_inertia_rate: str = "full"):
+                 tank_inertia_rate: str = "full", update_only: bool = True):
         if not (math.isfinite(mu) and mu >= 0.0):
             raise ValueError(f"mu must be finite and >= 0, got {mu!r}")
         if tank_inertia_rate not in ("full", "central"):
@@ -261,6 +268,7 @@ class VarMassBsm:
         self.sc = sc
         self.mu = float(mu)
         self.first_stage_zero_flow = bool(first_stage_zero_flow)
+        self.update_only = bool(update_only)
         self.m_hub = sc.dry_mass
         self.I_hub = np.diag(sc.dry_inertia_B)
         offset = 12
@@ -389,6 +397,12 @@ class VarMassBsm:
         BN = mrp_to_dcm(sigma)
         NB = BN.T
         mdot_sc = self._set_mass_rates(y, self.mass_flow(y, first))
+        if self.update_only:
+            mdot_sc = 0.0
+            if self.tank is not None:
+                self.tank.dynamics_mdot = 0.0
+        elif self.tank is not None:
+            self.tank.dynamics_mdot = self.tank.mdot
         m, c, c_prime, inertia, inertia_prime = self.mass_properties(y, mdot_sc)
         r_C = y[0:3] + NB @ c
         g_N = gravity_field(self.mu, r_C) if self.mu != 0.0 else np.zeros(3)
