@@ -84,6 +84,17 @@ def glue(**values: Any) -> None:
         _glue(key, plain(value), display=False)
 
 
+def glue_one(name: str, value: Any, display: bool = False) -> None:
+    """MyST-NB's ``glue(name, value, display)`` signature, the value made plain first (MyST-NB
+    cannot format numpy scalars: ``np.float64(...)`` fails the build)."""
+    if not display:
+        glue(**{name: value})
+        return
+    from myst_nb import glue as _glue
+
+    _glue(name, plain(value), display=True)
+
+
 def _glue_fallback(name: str, variable: Any, display: bool = False) -> None:
     from IPython.display import display as ipy_display
 
