@@ -31,6 +31,15 @@ import numpy as np
 
 from ...jit import jit
 
+# params slots (``pack_chain``) ---------------------------------------------------------
+C_N = 0  # number of segments N
+C_MASS = 1  # segment mass m [kg]
+C_INERTIA = 2  # principal inertia I1, I2, I3 about the segment CoM [kg m^2] (3)
+C_D = 5  # hinge-to-CoM distance d [m]
+C_K = 6  # joint stiffness k [N m/rad]
+C_C = 7  # joint damping c [N m s/rad]
+C_R_H = 8  # root hinge point r_HB_B [m] (3)
+C_DCM = 11  # dcm_HB, row-major (9): rows x_hat, y_hat, z_hat
 CHAIN_SIZE = 20
 
 # work columns ----------------------------------------------------------------------
@@ -57,30 +66,31 @@ WORK_COLS = 40
 def pack_chain(chain) -> tuple[np.ndarray, np.ndarray]:
     """``(params, work)`` arrays of a :class:`~dyncompare.spacecraft.chain.HingedChain`."""
     p = np.zeros(CHAIN_SIZE)
-    p[0] = chain.n_segments
-    p[1] = chain.mass
-    p[2:5] = chain.inertia_S
-    p[5] = chain.d
-    p[6] = chain.k
-    p[7] = chain.c
-    p[8:11] = chain.r_HB_B
-    p[11:20] = chain.dcm_HB.ravel()
+    p[C_N] = chain.n_segments
+    p[C_MASS] = chain.mass
+    p[C_INERTIA : C_INERTIA + 3] = chain.inertia_S
+    p[C_D] = chain.d
+    p[C_K] = chain.k
+    p[C_C] = chain.c
+    p[C_R_H : C_R_H + 3] = chain.r_HB_B
+    p[C_DCM : C_DCM + 9] = chain.dcm_HB.ravel()
     return p, np.zeros((chain.n_segments, WORK_COLS))
 
 
 @jit(inline="always")
 def _hinge_frame(p):
     """Rows x_hat, y_hat, z_hat of ``dcm_HB`` as nine scalars."""
-    return p[11], p[12], p[13], p[14], p[15], p[16], p[17], p[18], p[19]
+    return (p[C_DCM], p[C_DCM + 1], p[C_DCM + 2], p[C_DCM + 3], p[C_DCM + 4], p[C_DCM + 5], p[C_DCM + 6],
+            p[C_DCM + 7], p[C_DCM + 8])
 
 
 @jit
 def chain_kinematics(p, theta, theta_dot, work):
     """Pass 1, root to tip: angles, hinge points, CoMs, ``r'`` and ``kappa`` into ``work``."""
-    n = int(p[0])
-    d = p[5]
+    n = int(p[C_N])
+    d = p[C_D]
     x0, x1, x2, _, _, _, z0, z1, z2 = _hinge_frame(p)
-    h0, h1, h2 = p[8], p[9], p[10]
+    h0, h1, h2 = p[C_R_H], p[C_R_H + 1], p[C_R_H + 2]
     hp0, hp1, hp2 = 0.0, 0.0, 0.0  # h_i'
     hk0, hk1, hk2 = 0.0, 0.0, 0.0  # velocity-product acceleration of h_i
     phi = 0.0
@@ -129,11 +139,11 @@ def chain_kinematics(p, theta, theta_dot, work):
 def chain_mass_properties(p, work, mc, mc_prime, inertia, inertia_prime):
     """Add the chain's ``m r``, ``m r'``, inertia about B and its B-frame rate (after
     :func:`chain_kinematics`); returns the chain mass [kg]."""
-    n = int(p[0])
-    m = p[1]
-    is1, is2, is3 = p[2], p[3], p[4]
+    n = int(p[C_N])
+    m = p[C_MASS]
+    is1, is2, is3 = p[C_INERTIA], p[C_INERTIA + 1], p[C_INERTIA + 2]
     x0, x1, x2, _, _, _, z0, z1, z2 = _hinge_frame(p)
-    y = (p[14], p[15], p[16])
+    y = (p[C_DCM + 3], p[C_DCM + 4], p[C_DCM + 5])
     for i in range(n):
         w = work[i]
         c = w[W_COS]
@@ -163,13 +173,13 @@ def chain_contributions(p, theta, theta_dot, omega, g_B, work, A, Bm, Cm, D, v_t
     """Passes 2 and 3 (after :func:`chain_kinematics`): add the chain's blocks to the hub
     system ``A, Bm, Cm, D, v_tr, v_rot`` and leave the rows of ``A_th``, ``B_th``, ``c_th``
     in ``work`` for :func:`chain_derivatives`."""
-    n = int(p[0])
-    m = p[1]
-    is1, is2, is3 = p[2], p[3], p[4]
-    d = p[5]
-    kk = p[6]
-    cc = p[7]
-    rh0, rh1, rh2 = p[8], p[9], p[10]
+    n = int(p[C_N])
+    m = p[C_MASS]
+    is1, is2, is3 = p[C_INERTIA], p[C_INERTIA + 1], p[C_INERTIA + 2]
+    d = p[C_D]
+    kk = p[C_K]
+    cc = p[C_C]
+    rh0, rh1, rh2 = p[C_R_H], p[C_R_H + 1], p[C_R_H + 2]
     x0, x1, x2, y0, y1, y2, z0, z1, z2 = _hinge_frame(p)
     w0, w1, w2 = omega[0], omega[1], omega[2]
     wy = w0 * y0 + w1 * y1 + w2 * y2
@@ -393,7 +403,7 @@ def _add_blocks(X, Y, qx0, qx1, qx2, qy0, qy1, qy2, qz0, qz1, qz2, x0, x1, x2, y
 @jit
 def chain_derivatives(p, theta_dot, work, rddot_B, omega_dot, theta_out, theta_dot_out):
     """Back-substitution: ``theta' = theta_dot``, ``theta_dot' = A_th rddot_B + B_th omega_dot + c_th``."""
-    n = int(p[0])
+    n = int(p[C_N])
     for i in range(n):
         w = work[i]
         theta_out[i] = theta_dot[i]

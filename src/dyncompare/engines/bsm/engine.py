@@ -18,6 +18,8 @@ Two paths compute the same thing: the reference path (this module and
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from ...attitude import mrp_rate_matrix, mrp_to_dcm, skew
@@ -64,8 +66,7 @@ class BsmEngine(Engine):
         hub = spacecraft.hub
         self.m_hub = hub.mass
         self.r_hub = hub.r_BcB_B
-        rt = skew(self.r_hub)
-        self.I_hub = spacecraft.bsm_hub_inertia + self.m_hub * rt @ rt.T
+        self.I_hub = kernel.hub_inertia_B(spacecraft)
         self.n_wheels, self.n_panels = len(spacecraft.wheels), len(spacecraft.panels)
         init = case.initial
         offset = 12
@@ -89,7 +90,7 @@ class BsmEngine(Engine):
         self.force_frame_N = case.inputs.force_frame == "N"
         self.has_force = not case.inputs.force.is_zero
         self.apply_inputs(0.0)
-        self._packed = None
+        self._model: kernel.BsmModel | None = None
 
     def apply_inputs(self, t: float) -> None:
         """Latch the inputs held from ``t`` [s] (reference path; the compiled path's pre-step
@@ -235,18 +236,37 @@ class BsmEngine(Engine):
         return 0
 
     # ------------------------------------------------------------------ kernels
-    def packed(self):
-        """The model as float64 arrays for the compiled kernel (see :mod:`.kernel`)."""
-        if self._packed is None:
-            self._packed = kernel.pack(self)
-        return self._packed
+    def kernel_model(self) -> kernel.BsmModel:
+        """The case's constants as float64 arrays for the compiled kernel (:func:`.kernel.pack`
+        of the case; built once, read-only, shared by every propagation)."""
+        if self._model is None:
+            self._model = kernel.pack(self.case)
+        return self._model
+
+    def workspace(self) -> kernel.BsmWorkspace:
+        """Fresh scratch (matrices, vectors, per-panel terms, input latch, chain work) for one
+        propagation of the compiled kernel."""
+        return kernel.workspace(self.kernel_model())
+
+    def reference_workspace(self) -> "BsmEngine":
+        """The reference path's per-propagation state: a shallow copy of this engine with its
+        own effector objects (their input and caches) and input latch, latched at t = 0."""
+        ws = copy.copy(self)
+        ws.effectors = [copy.copy(e) for e in self.effectors]
+        ws.u_now = self.u_now.copy()
+        ws.apply_inputs(0.0)
+        return ws
 
     def kernels(self, compiled: bool):
+        """``(rhs, post_step, args)``; the compiled ``args`` are the shared model and a fresh
+        :meth:`workspace`, the reference ``args`` a fresh :meth:`reference_workspace`, so
+        every call (every propagation) has its own scratch."""
         if compiled:
+            args = kernel.KernelArgs(self.kernel_model(), self.workspace())
             if self.translational_only:
-                return kernel.rhs_translational, kernel.post_step_translational, self.packed()
-            return kernel.rhs, kernel.post_step, self.packed()
-        return _reference_rhs, _reference_post_step, self
+                return kernel.rhs_translational, kernel.post_step_translational, args
+            return kernel.rhs, kernel.post_step, args
+        return _reference_rhs, _reference_post_step, self.reference_workspace()
 
     def norm_groups(self) -> np.ndarray:
         """Basilisk's adaptive error groups of its ``spacecraft``: one whole-vector norm per

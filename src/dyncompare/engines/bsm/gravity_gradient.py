@@ -29,9 +29,10 @@ import numpy as np
 
 from ...jit import jit
 from ...orbits.gravity import point_mass_acceleration
-from .chain_kernel import W_R
+from .chain_kernel import C_MASS, C_N, W_R
+from .layout import HUB_MASS, HUB_MU, HUB_R_BC, P_D, P_DCM, P_MASS, P_R_H, Y_EFFECTORS, Y_R
 
-#: option value -> mode code of the compiled kernel (``flags[2]``)
+#: option value -> mode code of the compiled kernel (``flags[FLAG_GG_MODE]``)
 MODES = {"none": 0.0, "bodies": 1.0, "system_inertia": 2.0}
 
 _g = point_mass_acceleration.py_func
@@ -97,9 +98,9 @@ def system_inertia_torque_B(mu: float, r_CN_N: np.ndarray, BN: np.ndarray, inert
 @jit(inline="always")
 def _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, m_i, px, py, pz, v_rot):
     """Add ``(r_i - c) x m_i [BN] (g(r_i) - g_C)`` for one body at ``p`` (B, from B) to ``v_rot``."""
-    Rx = y[0] + (BN[0, 0] * px + BN[1, 0] * py + BN[2, 0] * pz)
-    Ry = y[1] + (BN[0, 1] * px + BN[1, 1] * py + BN[2, 1] * pz)
-    Rz = y[2] + (BN[0, 2] * px + BN[1, 2] * py + BN[2, 2] * pz)
+    Rx = y[Y_R] + (BN[0, 0] * px + BN[1, 0] * py + BN[2, 0] * pz)
+    Ry = y[Y_R + 1] + (BN[0, 1] * px + BN[1, 1] * py + BN[2, 1] * pz)
+    Rz = y[Y_R + 2] + (BN[0, 2] * px + BN[1, 2] * py + BN[2, 2] * pz)
     gx, gy, gz = point_mass_acceleration(mu, Rx, Ry, Rz)
     ex, ey, ez = gx - gCx, gy - gCy, gz - gCz
     fx = m_i * (BN[0, 0] * ex + BN[0, 1] * ey + BN[0, 2] * ez)
@@ -121,31 +122,32 @@ def add_torque(mode, y, hub, panels, n_w, chains, chain_work, BN, c, inertia, m,
     ``BN`` the stage's ``[BN]``, ``c`` the system CoM from B, ``inertia`` the system inertia
     about B, ``m`` the system mass.
     """
-    mu = hub[16]
+    mu = hub[HUB_MU]
     if mu == 0.0:
         return
     cx, cy, cz = c[0], c[1], c[2]
-    rCx = y[0] + (BN[0, 0] * cx + BN[1, 0] * cy + BN[2, 0] * cz)
-    rCy = y[1] + (BN[0, 1] * cx + BN[1, 1] * cy + BN[2, 1] * cz)
-    rCz = y[2] + (BN[0, 2] * cx + BN[1, 2] * cy + BN[2, 2] * cz)
+    rCx = y[Y_R] + (BN[0, 0] * cx + BN[1, 0] * cy + BN[2, 0] * cz)
+    rCy = y[Y_R + 1] + (BN[0, 1] * cx + BN[1, 1] * cy + BN[2, 1] * cz)
+    rCz = y[Y_R + 2] + (BN[0, 2] * cx + BN[1, 2] * cy + BN[2, 2] * cz)
     if mode == 1.0:
         gCx, gCy, gCz = point_mass_acceleration(mu, rCx, rCy, rCz)
-        _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, hub[0], hub[1], hub[2], hub[3], v_rot)
+        _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, hub[HUB_MASS], hub[HUB_R_BC], hub[HUB_R_BC + 1],
+                   hub[HUB_R_BC + 2], v_rot)
         for k in range(panels.shape[0]):
             p = panels[k]
-            theta = y[12 + n_w + 2 * k]
+            theta = y[Y_EFFECTORS + n_w + 2 * k]
             ct = math.cos(theta)
             st = math.sin(theta)
-            d = p[4]
+            d = p[P_D]
             # s1 = first row of [SB] = cos(theta) [HB] row 0 - sin(theta) [HB] row 2
-            px = p[7] - d * (ct * p[10] - st * p[16])
-            py = p[8] - d * (ct * p[11] - st * p[17])
-            pz = p[9] - d * (ct * p[12] - st * p[18])
-            _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, p[0], px, py, pz, v_rot)
+            px = p[P_R_H] - d * (ct * p[P_DCM] - st * p[P_DCM + 6])
+            py = p[P_R_H + 1] - d * (ct * p[P_DCM + 1] - st * p[P_DCM + 7])
+            pz = p[P_R_H + 2] - d * (ct * p[P_DCM + 2] - st * p[P_DCM + 8])
+            _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, p[P_MASS], px, py, pz, v_rot)
         for k in range(chains.shape[0]):
             work = chain_work[k]
-            m_seg = chains[k, 1]
-            for i in range(int(chains[k, 0])):
+            m_seg = chains[k, C_MASS]
+            for i in range(int(chains[k, C_N])):
                 _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, m_seg, work[i, W_R], work[i, W_R + 1],
                            work[i, W_R + 2], v_rot)
         return

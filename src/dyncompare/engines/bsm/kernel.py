@@ -1,83 +1,149 @@
 """Compiled (numba) back-substitution kernel: the fast path of :mod:`dyncompare.engines.bsm.engine`.
 
-The model is packed into float64 arrays (:func:`pack`):
+The kernels take ``args = KernelArgs(model, ws)``:
 
-* ``hub``: ``[m_h, r_BcB_B (3), I_hub about B (9, row-major), tau_B (3), mu]``
-* ``wheels``: one row per wheel ``[g_hat (3), js, u]``
-* ``panels``: one row per panel ``[m, Is1, Is2, Is3, d, k, c, r_HB_B (3), dcm_HB (9)]``
-* ``mats``, ``vecs``, ``pan``: scratch (3x3 matrices, 3-vectors, per-panel
-  ``a_theta (3), b_theta (3), c_theta``), so an evaluation allocates nothing;
-* ``inp``: the inputs held over the current step ``[wheel torques (n_w), hinge torques
-  (n_p), force (3), torque_B (3)]``, latched by :func:`pre_step` from the schedule
-  ``in_t`` (K,), ``in_v`` (K, n_w + n_p + 6); ``flags = [has_force, force_in_N,
-  gravity-gradient mode]`` (the mode of :data:`.gravity_gradient.MODES`);
-* ``chains``: one row per hinged chain, :func:`.chain_kernel.pack_chain`'s parameters
-  followed by the state offset of its ``theta_0``; ``chain_work`` (n_chains, N_max,
-  ``WORK_COLS``) its scratch (the O(N) recursion of :mod:`.chain_kernel`).
+* ``model`` (:class:`BsmModel`, :func:`pack` of a :class:`~dyncompare.case.Case`): the
+  constants, float64 arrays whose slots are named by the module constants below:
 
-The arithmetic follows the reference path term by term (same formulas, same explicit
-3x3 inverses); only the summation order inside small products may differ, so the two
-paths agree to round-off (tests compare them).
+  - ``hub``: ``HUB_*`` (mass, CoM from B, inertia about B row-major, mu);
+  - ``wheels``: one row per wheel, ``WHEEL_*`` (spin axis, js);
+  - ``panels``: one row per panel, ``P_*`` (m, principal inertia, d, k, c, r_HB_B, dcm_HB);
+  - ``in_t`` (K,), ``in_v`` (K, n_w + n_p + 6): the input schedule, rows ``[wheel torques
+    (n_w), hinge torques (n_p), force (3), torque_B (3)]`` (``IN_FORCE``, ``IN_TORQUE``
+    after the wheel and hinge torques);
+  - ``flags``: ``FLAG_*`` (has_force, force_in_N, gravity-gradient mode of
+    :data:`.gravity_gradient.MODES`);
+  - ``chains``: one row per hinged chain, :func:`.chain_kernel.pack_chain`'s parameters
+    followed by the state offset of its ``theta_0`` (``CHAIN_OFFSET``).
+
+* ``ws`` (:class:`BsmWorkspace`, :func:`workspace`): the scratch of one propagation, so an
+  evaluation allocates nothing and two propagations of one model never share memory:
+  ``mats`` (3x3, ``M_*``), ``vecs`` (3-vectors, ``V_*``), ``pan`` (per panel ``PAN_*``:
+  ``a_theta (3), b_theta (3), c_theta``), ``inp`` (the inputs held over the current step,
+  latched by :func:`pre_step`) and ``chain_work`` (n_chains, N_max, ``WORK_COLS``, the
+  O(N) recursion of :mod:`.chain_kernel`).
+
+The right-hand side :func:`rhs` is a sequence of inlined helpers (gravity, wheels,
+panels, chains, hub terms, gravity-gradient torque, Schur solve, hub derivatives,
+back-substitution) whose arithmetic follows the reference path term by term (same
+formulas, same explicit 3x3 inverses); only the summation order inside small products may
+differ, so the two paths agree to round-off (tests compare them).
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
+from ...attitude import skew
 from ...jit import jit
 from ...orbits.gravity import point_mass_acceleration
 from . import chain_kernel as ck
 from . import gravity_gradient
-
-HUB_SIZE = 17
-WHEEL_SIZE = 5
-PANEL_SIZE = 19
+from .layout import *  # noqa: F403  (the named slots)
 
 
-def pack(engine) -> tuple:
-    """Pack a :class:`~dyncompare.engines.bsm.engine.BsmEngine` into kernel arrays."""
+
+class BsmModel(NamedTuple):
+    """The constants of one case (see the module docstring); read-only in the kernels."""
+
+    hub: np.ndarray
+    wheels: np.ndarray
+    panels: np.ndarray
+    in_t: np.ndarray
+    in_v: np.ndarray
+    flags: np.ndarray
+    chains: np.ndarray
+
+
+class BsmWorkspace(NamedTuple):
+    """The scratch of one propagation (see the module docstring)."""
+
+    mats: np.ndarray
+    vecs: np.ndarray
+    pan: np.ndarray
+    inp: np.ndarray
+    chain_work: np.ndarray
+
+
+class KernelArgs(NamedTuple):
+    """``args`` of the kernels: the model and one propagation's workspace."""
+
+    model: BsmModel
+    ws: BsmWorkspace
+
+
+def hub_inertia_B(spacecraft) -> np.ndarray:
+    """The BSM hub inertia about B [kg m^2]: ``bsm_hub_inertia + m r~ r~^T`` (r = r_BcB_B)."""
+    hub = spacecraft.hub
+    rt = skew(hub.r_BcB_B)
+    return spacecraft.bsm_hub_inertia + hub.mass * rt @ rt.T
+
+
+def chain_offsets(spacecraft) -> list[int]:
+    """State index of every chain's ``theta_0`` (after the wheels and the panels)."""
+    offset = Y_EFFECTORS + len(spacecraft.wheels) + 2 * len(spacecraft.panels)
+    out = []
+    for ch in spacecraft.chains:
+        out.append(offset)
+        offset += 2 * ch.n_segments
+    return out
+
+
+def pack(case) -> BsmModel:
+    """The constants of a :class:`~dyncompare.case.Case` as kernel arrays (nothing of an engine)."""
+    sc = case.spacecraft
     hub = np.zeros(HUB_SIZE)
-    hub[0] = engine.m_hub
-    hub[1:4] = engine.r_hub
-    hub[4:13] = engine.I_hub.ravel()
-    hub[16] = engine.mu
-    sc = engine.spacecraft
+    hub[HUB_MASS] = sc.hub.mass
+    hub[HUB_R_BC : HUB_R_BC + 3] = sc.hub.r_BcB_B
+    hub[HUB_INERTIA : HUB_INERTIA + 9] = hub_inertia_B(sc).ravel()
+    hub[HUB_MU] = case.mu
     wheels = np.zeros((len(sc.wheels), WHEEL_SIZE))
     for i, w in enumerate(sc.wheels):
-        wheels[i, 0:3] = w.spin_axis_B
-        wheels[i, 3] = w.js
+        wheels[i, WHEEL_AXIS : WHEEL_AXIS + 3] = w.spin_axis_B
+        wheels[i, WHEEL_JS] = w.js
     panels = np.zeros((len(sc.panels), PANEL_SIZE))
     for i, p in enumerate(sc.panels):
-        panels[i, 0] = p.mass
-        panels[i, 1:4] = p.inertia_S
-        panels[i, 4] = p.d
-        panels[i, 5] = p.k
-        panels[i, 6] = p.c
-        panels[i, 7:10] = p.r_HB_B
-        panels[i, 10:19] = p.dcm_HB.ravel()
-    mats = np.zeros((12, 3, 3))
-    vecs = np.zeros((16, 3))
-    pan = np.zeros((max(len(sc.panels), 1), 7))
-    inp = engine.input_values[0].copy()
-    flags = np.array([float(engine.has_force), float(engine.force_frame_N),
-                      gravity_gradient.MODES[engine.case.options.bsm_gravity_gradient]])
-    chains, chain_work = pack_chains(sc.chains, engine.chain_offsets)
-    return (hub, wheels, panels, mats, vecs, pan, inp, engine.input_times.copy(), engine.input_values.copy(), flags,
-            chains, chain_work)
+        panels[i, P_MASS] = p.mass
+        panels[i, P_INERTIA : P_INERTIA + 3] = p.inertia_S
+        panels[i, P_D] = p.d
+        panels[i, P_K] = p.k
+        panels[i, P_C] = p.c
+        panels[i, P_R_H : P_R_H + 3] = p.r_HB_B
+        panels[i, P_DCM : P_DCM + 9] = p.dcm_HB.ravel()
+    in_t, in_v = case.inputs.packed()
+    flags = np.zeros(3)
+    flags[FLAG_HAS_FORCE] = float(not case.inputs.force.is_zero)
+    flags[FLAG_FORCE_N] = float(case.inputs.force_frame == "N")
+    flags[FLAG_GG_MODE] = gravity_gradient.MODES[case.options.bsm_gravity_gradient]
+    chains = pack_chains(sc.chains, chain_offsets(sc))
+    return BsmModel(hub, wheels, panels, in_t.copy(), in_v.copy(), flags, chains)
 
 
-def pack_chains(chains, offsets) -> tuple[np.ndarray, np.ndarray]:
-    """``(chains, chain_work)``: one row ``[pack_chain params (CHAIN_SIZE), offset]`` per chain
-    and the scratch (n_chains or 1, N_max, WORK_COLS); empty rows when there are none."""
-    rows = np.zeros((len(chains), ck.CHAIN_SIZE + 1))
-    n_max = 1
+def pack_chains(chains, offsets) -> np.ndarray:
+    """One row ``[pack_chain params (CHAIN_SIZE), offset]`` per chain (empty without chains)."""
+    rows = np.zeros((len(chains), CHAIN_ROW))
     for i, (ch, off) in enumerate(zip(chains, offsets, strict=True)):
         rows[i, : ck.CHAIN_SIZE] = ck.pack_chain(ch)[0]
-        rows[i, ck.CHAIN_SIZE] = off
-        n_max = max(n_max, ch.n_segments)
-    return rows, np.zeros((max(len(chains), 1), n_max, ck.WORK_COLS))
+        rows[i, CHAIN_OFFSET] = off
+    return rows
+
+
+def workspace(model: BsmModel) -> BsmWorkspace:
+    """Fresh scratch for one propagation of ``model``; the input latch starts at the first
+    schedule row."""
+    n_max = 1
+    for k in range(model.chains.shape[0]):
+        n_max = max(n_max, int(model.chains[k, ck.C_N]))
+    return BsmWorkspace(
+        mats=np.zeros((N_MATS, 3, 3)),
+        vecs=np.zeros((N_VECS, 3)),
+        pan=np.zeros((max(model.panels.shape[0], 1), PAN_COLS)),
+        inp=model.in_v[0].copy(),
+        chain_work=np.zeros((max(model.chains.shape[0], 1), n_max, ck.WORK_COLS)),
+    )
 
 
 # ---------------------------------------------------------------------- 3-vector helpers
@@ -169,9 +235,9 @@ def _panel_frame(p, theta, SB):
     ct = math.cos(theta)
     st = math.sin(theta)
     for j in range(3):
-        h0 = p[10 + j]
-        h1 = p[13 + j]
-        h2 = p[16 + j]
+        h0 = p[P_DCM + j]
+        h1 = p[P_DCM + 3 + j]
+        h2 = p[P_DCM + 6 + j]
         SB[0, j] = ct * h0 - st * h2
         SB[1, j] = h1
         SB[2, j] = st * h0 + ct * h2
@@ -179,29 +245,29 @@ def _panel_frame(p, theta, SB):
 
 @jit(inline="always")
 def mass_properties(y, hub, panels, mats, vecs, n_w_off, chains, chain_work):
-    """System mass; writes c (vecs[0]), c' (vecs[1]), [I] (mats[0]), [I'] (mats[1]); leaves
-    each chain's kinematics in ``chain_work`` for the contributions."""
-    c = vecs[0]
-    cp = vecs[1]
-    inertia = mats[0]
-    inertia_p = mats[1]
-    SB = mats[2]
-    m = hub[0]
+    """System mass; writes c (``V_C``), c' (``V_CP``), [I] (``M_INERTIA``), [I'] (``M_INERTIA_P``);
+    leaves each chain's kinematics in ``chain_work`` for the contributions."""
+    c = vecs[V_C]
+    cp = vecs[V_CP]
+    inertia = mats[M_INERTIA]
+    inertia_p = mats[M_INERTIA_P]
+    SB = mats[M_SB]
+    m = hub[HUB_MASS]
     for i in range(3):
-        c[i] = hub[0] * hub[1 + i]
+        c[i] = hub[HUB_MASS] * hub[HUB_R_BC + i]
         cp[i] = 0.0
         for j in range(3):
-            inertia[i, j] = hub[4 + 3 * i + j]
+            inertia[i, j] = hub[HUB_INERTIA + 3 * i + j]
             inertia_p[i, j] = 0.0
     for k in range(panels.shape[0]):
         p = panels[k]
-        mp, is1, is2, is3, d = p[0], p[1], p[2], p[3], p[4]
-        theta = y[12 + n_w_off + 2 * k]
-        theta_dot = y[13 + n_w_off + 2 * k]
+        mp, is1, is2, is3, d = p[P_MASS], p[P_INERTIA], p[P_INERTIA + 1], p[P_INERTIA + 2], p[P_D]
+        theta = y[Y_EFFECTORS + n_w_off + 2 * k]
+        theta_dot = y[Y_EFFECTORS + 1 + n_w_off + 2 * k]
         _panel_frame(p, theta, SB)
-        rs0 = p[7] - d * SB[0, 0]
-        rs1 = p[8] - d * SB[0, 1]
-        rs2 = p[9] - d * SB[0, 2]
+        rs0 = p[P_R_H] - d * SB[0, 0]
+        rs1 = p[P_R_H + 1] - d * SB[0, 1]
+        rs2 = p[P_R_H + 2] - d * SB[0, 2]
         rp0 = d * theta_dot * SB[2, 0]
         rp1 = d * theta_dot * SB[2, 1]
         rp2 = d * theta_dot * SB[2, 2]
@@ -230,8 +296,8 @@ def mass_properties(y, hub, panels, mats, vecs, n_w_off, chains, chain_work):
                 inertia_p[i, j] += valp
     for k in range(chains.shape[0]):
         p = chains[k]
-        n = int(p[0])
-        o = int(p[ck.CHAIN_SIZE])
+        n = int(p[ck.C_N])
+        o = int(p[CHAIN_OFFSET])
         work = chain_work[k]
         ck.chain_kinematics(p, y[o : o + n], y[o + n : o + 2 * n], work)
         m += ck.chain_mass_properties(p, work, c, cp, inertia, inertia_p)
@@ -241,49 +307,25 @@ def mass_properties(y, hub, panels, mats, vecs, n_w_off, chains, chain_work):
     return m
 
 
-@jit
-def rhs(t, y, args, ydot):
-    """BSM derivative evaluation (physics.md 2.5), compiled."""
-    hub, wheels, panels, mats, vecs, pan, inp, _, _, flags, chains, chain_work = args
-    n_w = wheels.shape[0]
-    n_p = panels.shape[0]
-    sigma = y[6:9]
-    omega = y[9:12]
-    BN = mats[3]
-    A = mats[4]
-    Bm = mats[5]
-    Cm = mats[6]
-    D = mats[7]
-    T1 = mats[8]
-    T2 = mats[9]
-    Ainv = mats[10]
-    SB = mats[2]
-    v_tr = vecs[2]
-    v_rot = vecs[3]
-    g_N = vecs[4]
-    g_B = vecs[5]
-    tmp = vecs[6]
-    tmp2 = vecs[7]
-    f = vecs[8]
-    rddot = vecs[9]
-    wdot = vecs[10]
-    _mrp_to_dcm(sigma, BN)
-    m = mass_properties(y, hub, panels, mats, vecs, n_w, chains, chain_work)
-    c = vecs[0]
-    cp = vecs[1]
-    inertia = mats[0]
-    inertia_p = mats[1]
-    # gravity at the system CoM
+# ---------------------------------------------------------------------- rhs helpers
+@jit(inline="always")
+def _gravity_at_com(y, hub, BN, c, tmp, g_N, g_B):
+    """Point-mass gravity at the system CoM into ``g_N`` (N axes) and ``g_B`` (B axes)."""
     _matTvec(BN, c, tmp)
-    mu = hub[16]
+    mu = hub[HUB_MU]
     if mu != 0.0:
-        gx, gy, gz = point_mass_acceleration(mu, y[0] + tmp[0], y[1] + tmp[1], y[2] + tmp[2])
+        gx, gy, gz = point_mass_acceleration(mu, y[Y_R] + tmp[0], y[Y_R + 1] + tmp[1], y[Y_R + 2] + tmp[2])
     else:
         gx, gy, gz = 0.0, 0.0, 0.0
     g_N[0] = gx
     g_N[1] = gy
     g_N[2] = gz
     _matvec(BN, g_N, g_B)
+
+
+@jit(inline="always")
+def _zero_hub_system(A, Bm, Cm, D, v_tr, v_rot):
+    """``A = B = C = D = 0``, ``v_tr = v_rot = 0``."""
     for i in range(3):
         v_tr[i] = 0.0
         v_rot[i] = 0.0
@@ -292,13 +334,17 @@ def rhs(t, y, args, ydot):
             Bm[i, j] = 0.0
             Cm[i, j] = 0.0
             D[i, j] = 0.0
-    # reaction wheels
+
+
+@jit(inline="always")
+def _wheel_terms(y, omega, wheels, inp, D, v_rot):
+    """Balanced reaction wheels: ``D -= js g g^T``, ``v_rot -= g u + js Omega omega x g``."""
     w0, w1, w2 = omega[0], omega[1], omega[2]
-    for k in range(n_w):
-        g0, g1, g2 = wheels[k, 0], wheels[k, 1], wheels[k, 2]
-        js = wheels[k, 3]
+    for k in range(wheels.shape[0]):
+        g0, g1, g2 = wheels[k, WHEEL_AXIS], wheels[k, WHEEL_AXIS + 1], wheels[k, WHEEL_AXIS + 2]
+        js = wheels[k, WHEEL_JS]
         u = inp[k]
-        jo = js * y[12 + k]
+        jo = js * y[Y_EFFECTORS + k]
         # omega x g
         c0 = w1 * g2 - w2 * g1
         c1 = w2 * g0 - w0 * g2
@@ -315,13 +361,19 @@ def rhs(t, y, args, ydot):
         v_rot[0] += -g0 * u - jo * c0
         v_rot[1] += -g1 * u - jo * c1
         v_rot[2] += -g2 * u - jo * c2
-    # hinged panels
+
+
+@jit(inline="always")
+def _panel_terms(y, omega, panels, pan, inp, n_w, g_B, SB, A, Bm, Cm, D, v_tr, v_rot, tmp, tmp2, f):
+    """Hinged panels: every panel's ``a_theta``, ``b_theta``, ``c_theta`` into ``pan`` and its
+    contributions to the hub system."""
     for k in range(panels.shape[0]):
         p = panels[k]
-        mp, is1, is2, is3, d, kk, cc = p[0], p[1], p[2], p[3], p[4], p[5], p[6]
-        r_H = p[7:10]
-        theta = y[12 + n_w + 2 * k]
-        theta_dot = y[13 + n_w + 2 * k]
+        mp, is1, is2, is3 = p[P_MASS], p[P_INERTIA], p[P_INERTIA + 1], p[P_INERTIA + 2]
+        d, kk, cc = p[P_D], p[P_K], p[P_C]
+        r_H = p[P_R_H : P_R_H + 3]
+        theta = y[Y_EFFECTORS + n_w + 2 * k]
+        theta_dot = y[Y_EFFECTORS + 1 + n_w + 2 * k]
         _panel_frame(p, theta, SB)
         s1 = SB[0]
         s2 = SB[1]
@@ -330,8 +382,8 @@ def rhs(t, y, args, ydot):
         mdI = mp * d / Ih
         w_s1 = _dot(s1, omega)
         w_s3 = _dot(s3, omega)
-        a_th = pan[k, 0:3]
-        b_th = pan[k, 3:6]
+        a_th = pan[k, PAN_A_TH : PAN_A_TH + 3]
+        b_th = pan[k, PAN_B_TH : PAN_B_TH + 3]
         _cross(r_H, s3, tmp)
         for i in range(3):
             a_th[i] = -mdI * s3[i]
@@ -349,7 +401,7 @@ def rhs(t, y, args, ydot):
         if inp[n_w + k] != 0.0:
             rhs_h += inp[n_w + k]
         c_th = rhs_h / Ih
-        pan[k, 6] = c_th
+        pan[k, PAN_C_TH] = c_th
         # f = Is2 s2 + m d r_S x s3 ;  r_S = r_H - d s1
         for i in range(3):
             tmp[i] = r_H[i] - d * s1[i]
@@ -370,13 +422,24 @@ def rhs(t, y, args, ydot):
         _cross(omega, f, tmp)
         for i in range(3):
             v_rot[i] -= c_th * f[i] + theta_dot * tmp[i] + md * td2 * tmp2[i]
-    # hinged chains (kinematics left in chain_work by mass_properties)
+
+
+@jit(inline="always")
+def _chain_terms(y, omega, g_B, chains, chain_work, A, Bm, Cm, D, v_tr, v_rot):
+    """Hinged chains' contributions (kinematics left in ``chain_work`` by :func:`mass_properties`)."""
     for k in range(chains.shape[0]):
         p = chains[k]
-        n = int(p[0])
-        o = int(p[ck.CHAIN_SIZE])
+        n = int(p[ck.C_N])
+        o = int(p[CHAIN_OFFSET])
         ck.chain_contributions(p, y[o : o + n], y[o + n : o + 2 * n], omega, g_B, chain_work[k], A, Bm, Cm, D, v_tr, v_rot)
-    # hub terms
+
+
+@jit(inline="always")
+def _hub_terms(omega, m, c, cp, inertia, inertia_p, BN, inp, n_in, flags, g_B, A, Bm, Cm, D, v_tr, v_rot, tmp, tmp2,
+               f):
+    """The hub's rows: ``A += m I``, ``B -= m c~``, ``C += m c~``, ``D += [I]``, the
+    velocity-product, gravity and external force and torque terms of ``v_tr``, ``v_rot``
+    (``g_B`` becomes ``m g_B``); ``n_in`` = n_w + n_p (the force follows the torques in ``inp``)."""
     ct0, ct1, ct2 = c[0], c[1], c[2]
     for i in range(3):
         A[i, i] += m
@@ -404,9 +467,9 @@ def rhs(t, y, args, ydot):
     for i in range(3):
         g_B[i] = m * g_B[i]
         v_tr[i] += -m * tmp2[i] + g_B[i]
-    if flags[0] != 0.0:  # external force at B
-        force = inp[n_w + n_p : n_w + n_p + 3]
-        if flags[1] != 0.0:
+    if flags[FLAG_HAS_FORCE] != 0.0:  # external force at B
+        force = inp[n_in + IN_FORCE : n_in + IN_FORCE + 3]
+        if flags[FLAG_FORCE_N] != 0.0:
             _matvec(BN, force, tmp)
             for i in range(3):
                 v_tr[i] += tmp[i]
@@ -419,62 +482,119 @@ def rhs(t, y, args, ydot):
     _matvec(inertia_p, omega, tmp)
     _cross(c, g_B, f)
     for i in range(3):
-        v_rot[i] += -tmp2[i] - tmp[i] + f[i] + inp[n_w + n_p + 3 + i]
-    if flags[2] != 0.0:  # case option bsm_gravity_gradient
-        gravity_gradient.add_torque(flags[2], y, hub, panels, n_w, chains, chain_work, BN, c, inertia, m, v_rot)
-    # Schur complement solve
+        v_rot[i] += -tmp2[i] - tmp[i] + f[i] + inp[n_in + IN_TORQUE + i]
+
+
+@jit(inline="always")
+def _schur_solve(A, Bm, Cm, D, v_tr, v_rot, Ainv, T1, T2, Sinv, tmp, rddot, wdot):
+    """``omega_dot = (D - C A^-1 B)^-1 (v_rot - C A^-1 v_tr)``, ``rddot_B = A^-1 (v_tr - B omega_dot)``."""
     _inv3(A, Ainv)
     _matmul(Cm, Ainv, T1)  # C A^-1
     _matmul(T1, Bm, T2)  # C A^-1 B
     for i in range(3):
         for j in range(3):
             T2[i, j] = D[i, j] - T2[i, j]
-    _inv3(T2, mats[11])
+    _inv3(T2, Sinv)
     _matvec(T1, v_tr, tmp)
     for i in range(3):
         tmp[i] = v_rot[i] - tmp[i]
-    _matvec(mats[11], tmp, wdot)
+    _matvec(Sinv, tmp, wdot)
     _matvec(Bm, wdot, tmp)
     for i in range(3):
         tmp[i] = v_tr[i] - tmp[i]
     _matvec(Ainv, tmp, rddot)
-    # hub derivatives
-    s1, s2, s3 = sigma[0], sigma[1], sigma[2]
+
+
+@jit(inline="always")
+def _hub_derivatives(y, BN, rddot, wdot, tmp, ydot):
+    """``r' = v``, ``v' = [NB] rddot_B`` (left in ``tmp``), the MRP kinematics, ``omega' = omega_dot``."""
+    s1, s2, s3 = y[Y_SIGMA], y[Y_SIGMA + 1], y[Y_SIGMA + 2]
     q = s1 * s1 + s2 * s2 + s3 * s3
-    w1, w2, w3 = omega[0], omega[1], omega[2]
-    ydot[0] = y[3]
-    ydot[1] = y[4]
-    ydot[2] = y[5]
+    w1, w2, w3 = y[Y_OMEGA], y[Y_OMEGA + 1], y[Y_OMEGA + 2]
+    ydot[Y_R] = y[Y_V]
+    ydot[Y_R + 1] = y[Y_V + 1]
+    ydot[Y_R + 2] = y[Y_V + 2]
     _matTvec(BN, rddot, tmp)
-    ydot[3] = tmp[0]
-    ydot[4] = tmp[1]
-    ydot[5] = tmp[2]
-    ydot[6] = 0.25 * ((1.0 - q + 2.0 * s1 * s1) * w1 + (2.0 * (s1 * s2 - s3)) * w2 + (2.0 * (s1 * s3 + s2)) * w3)
-    ydot[7] = 0.25 * ((2.0 * (s2 * s1 + s3)) * w1 + (1.0 - q + 2.0 * s2 * s2) * w2 + (2.0 * (s2 * s3 - s1)) * w3)
-    ydot[8] = 0.25 * ((2.0 * (s3 * s1 - s2)) * w1 + (2.0 * (s3 * s2 + s1)) * w2 + (1.0 - q + 2.0 * s3 * s3) * w3)
-    ydot[9] = wdot[0]
-    ydot[10] = wdot[1]
-    ydot[11] = wdot[2]
-    # back-substitution
-    _matvec(BN, tmp, rddot)
+    ydot[Y_V] = tmp[0]
+    ydot[Y_V + 1] = tmp[1]
+    ydot[Y_V + 2] = tmp[2]
+    ydot[Y_SIGMA] = 0.25 * ((1.0 - q + 2.0 * s1 * s1) * w1 + (2.0 * (s1 * s2 - s3)) * w2 + (2.0 * (s1 * s3 + s2)) * w3)
+    ydot[Y_SIGMA + 1] = 0.25 * ((2.0 * (s2 * s1 + s3)) * w1 + (1.0 - q + 2.0 * s2 * s2) * w2 + (2.0 * (s2 * s3 - s1)) * w3)
+    ydot[Y_SIGMA + 2] = 0.25 * ((2.0 * (s3 * s1 - s2)) * w1 + (2.0 * (s3 * s2 + s1)) * w2 + (1.0 - q + 2.0 * s3 * s3) * w3)
+    ydot[Y_OMEGA] = wdot[0]
+    ydot[Y_OMEGA + 1] = wdot[1]
+    ydot[Y_OMEGA + 2] = wdot[2]
+
+
+@jit(inline="always")
+def _back_substitution(y, wheels, panels, pan, inp, chains, chain_work, rddot, wdot, ydot):
+    """Every effector's second derivatives from the hub accelerations (``rddot`` the value
+    passed back through N, ``wdot``)."""
+    n_w = wheels.shape[0]
     for k in range(n_w):
-        ydot[12 + k] = inp[k] / wheels[k, 3] - (wheels[k, 0] * wdot[0] + wheels[k, 1] * wdot[1] + wheels[k, 2] * wdot[2])
+        ydot[Y_EFFECTORS + k] = inp[k] / wheels[k, WHEEL_JS] - (wheels[k, WHEEL_AXIS] * wdot[0]
+                                                                + wheels[k, WHEEL_AXIS + 1] * wdot[1]
+                                                                + wheels[k, WHEEL_AXIS + 2] * wdot[2])
     for k in range(panels.shape[0]):
-        i_th = 12 + n_w + 2 * k
+        i_th = Y_EFFECTORS + n_w + 2 * k
         ydot[i_th] = y[i_th + 1]
-        ydot[i_th + 1] = _dot(pan[k, 0:3], rddot) + _dot(pan[k, 3:6], wdot) + pan[k, 6]
+        ydot[i_th + 1] = (_dot(pan[k, PAN_A_TH : PAN_A_TH + 3], rddot) + _dot(pan[k, PAN_B_TH : PAN_B_TH + 3], wdot)
+                          + pan[k, PAN_C_TH])
     for k in range(chains.shape[0]):
         p = chains[k]
-        n = int(p[0])
-        o = int(p[ck.CHAIN_SIZE])
+        n = int(p[ck.C_N])
+        o = int(p[CHAIN_OFFSET])
         ck.chain_derivatives(p, y[o + n : o + 2 * n], chain_work[k], rddot, wdot, ydot[o : o + n], ydot[o + n : o + 2 * n])
+
+
+@jit
+def rhs(t, y, args, ydot):
+    """BSM derivative evaluation (physics.md 2.5), compiled."""
+    model, ws = args
+    hub, wheels, panels, flags, chains = model.hub, model.wheels, model.panels, model.flags, model.chains
+    mats, vecs, pan, inp, chain_work = ws.mats, ws.vecs, ws.pan, ws.inp, ws.chain_work
+    n_w = wheels.shape[0]
+    n_p = panels.shape[0]
+    omega = y[Y_OMEGA : Y_OMEGA + 3]
+    BN = mats[M_BN]
+    A = mats[M_A]
+    Bm = mats[M_B]
+    Cm = mats[M_C]
+    D = mats[M_D]
+    SB = mats[M_SB]
+    v_tr = vecs[V_TR]
+    v_rot = vecs[V_ROT]
+    g_B = vecs[V_G_B]
+    tmp = vecs[V_TMP]
+    tmp2 = vecs[V_TMP2]
+    f = vecs[V_F]
+    rddot = vecs[V_RDDOT]
+    wdot = vecs[V_WDOT]
+    _mrp_to_dcm(y[Y_SIGMA : Y_SIGMA + 3], BN)
+    m = mass_properties(y, hub, panels, mats, vecs, n_w, chains, chain_work)
+    c = vecs[V_C]
+    inertia = mats[M_INERTIA]
+    _gravity_at_com(y, hub, BN, c, tmp, vecs[V_G_N], g_B)
+    _zero_hub_system(A, Bm, Cm, D, v_tr, v_rot)
+    _wheel_terms(y, omega, wheels, inp, D, v_rot)
+    _panel_terms(y, omega, panels, pan, inp, n_w, g_B, SB, A, Bm, Cm, D, v_tr, v_rot, tmp, tmp2, f)
+    _chain_terms(y, omega, g_B, chains, chain_work, A, Bm, Cm, D, v_tr, v_rot)
+    _hub_terms(omega, m, c, vecs[V_CP], inertia, mats[M_INERTIA_P], BN, inp, n_w + n_p, flags, g_B, A, Bm, Cm, D, v_tr,
+               v_rot, tmp, tmp2, f)
+    if flags[FLAG_GG_MODE] != 0.0:  # case option bsm_gravity_gradient
+        gravity_gradient.add_torque(flags[FLAG_GG_MODE], y, hub, panels, n_w, chains, chain_work, BN, c, inertia, m,
+                                    v_rot)
+    _schur_solve(A, Bm, Cm, D, v_tr, v_rot, mats[M_AINV], mats[M_T1], mats[M_T2], mats[M_SCHUR_INV], tmp, rddot, wdot)
+    _hub_derivatives(y, BN, rddot, wdot, tmp, ydot)
+    _matvec(BN, tmp, rddot)  # the hub acceleration passed back through N, as the reference path does
+    _back_substitution(y, wheels, panels, pan, inp, chains, chain_work, rddot, wdot, ydot)
 
 
 @jit
 def pre_step(t, y, args):
     """Latch the inputs held over the step starting at ``t`` [s] (a switch time within half a
     nanosecond of ``t`` counts as reached: Basilisk's clock is integer nanoseconds)."""
-    inp, in_t, in_v = args[6], args[7], args[8]
+    inp, in_t, in_v = args.ws.inp, args.model.in_t, args.model.in_v
     k = 0
     while k + 1 < in_t.shape[0] and in_t[k + 1] <= t + 0.5e-9:
         k += 1
@@ -485,11 +605,11 @@ def pre_step(t, y, args):
 @jit
 def post_step(y, args):
     """MRP shadow switch (``|sigma| > 1``, strict) after a completed step; returns 1 if switched."""
-    q = y[6] * y[6] + y[7] * y[7] + y[8] * y[8]
+    q = y[Y_SIGMA] * y[Y_SIGMA] + y[Y_SIGMA + 1] * y[Y_SIGMA + 1] + y[Y_SIGMA + 2] * y[Y_SIGMA + 2]
     if q > 1.0:
-        y[6] = -y[6] / q
-        y[7] = -y[7] / q
-        y[8] = -y[8] / q
+        y[Y_SIGMA] = -y[Y_SIGMA] / q
+        y[Y_SIGMA + 1] = -y[Y_SIGMA + 1] / q
+        y[Y_SIGMA + 2] = -y[Y_SIGMA + 2] / q
         return 1
     return 0
 
@@ -497,14 +617,14 @@ def post_step(y, args):
 @jit
 def rhs_translational(t, y, args, ydot):
     """Translation-only hub with point-mass gravity at B."""
-    hub = args[0]
-    ydot[0] = y[3]
-    ydot[1] = y[4]
-    ydot[2] = y[5]
-    gx, gy, gz = point_mass_acceleration(hub[16], y[0], y[1], y[2])
-    ydot[3] = gx
-    ydot[4] = gy
-    ydot[5] = gz
+    hub = args.model.hub
+    ydot[Y_R] = y[Y_V]
+    ydot[Y_R + 1] = y[Y_V + 1]
+    ydot[Y_R + 2] = y[Y_V + 2]
+    gx, gy, gz = point_mass_acceleration(hub[HUB_MU], y[Y_R], y[Y_R + 1], y[Y_R + 2])
+    ydot[Y_V] = gx
+    ydot[Y_V + 1] = gy
+    ydot[Y_V + 2] = gz
 
 
 @jit

@@ -103,7 +103,8 @@ class _MujocoEngine(Engine):
         self.case = case
         #: the com_relative frame: its origin r_O, v_O are states after qvel
         self.com_relative = case.options.mujoco_frame == "com_relative"
-        self._workspaces: dict[bool, tuple] = {}
+        #: the workspace of the latest kernels() call per path (inspection only: kernel_data)
+        self._latest: dict[bool, _k.Workspace] = {}
 
     def state_names(self) -> list[str]:
         """``<joint>.<coordinate>`` for every ``qpos`` then every ``qvel`` entry (then
@@ -117,36 +118,41 @@ class _MujocoEngine(Engine):
         frame = [f"frame.{n}[{i}]" for n in ("r_ON_N", "v_ON_N") for i in range(3)] if self.com_relative else []
         return names_q + names_v + frame
 
+    def _compiled(self, compiled: bool) -> bool:
+        return bool(compiled) and JIT_ENABLED and _k.capi.AVAILABLE
+
+    def workspace(self, compiled: bool) -> _k.Workspace:
+        """A fresh :class:`.kernels.Workspace` (its own ``mjData`` and input latch) for one
+        propagation of the compiled (numba/C-API) or the reference path."""
+        return _k.workspace(self.model, self.layout, self._compiled(compiled))
+
     def kernels(self, compiled: bool):
         """``(rhs, post_step, args)``; ``compiled`` picks the numba/C-API fast path.
 
         The fast path needs numba; with JIT disabled (``DYNCOMPARE_DISABLE_JIT=1``) the
-        reference kernels are returned instead. Each path owns one ``mjData``.
+        reference kernels are returned instead. Every call builds a fresh
+        :meth:`workspace` (one ``mjData`` per propagation).
         """
-        compiled = bool(compiled) and JIT_ENABLED and _k.capi.AVAILABLE
-        if compiled not in self._workspaces:
-            data = mujoco.MjData(self.model)
-            if compiled:
-                args = _k.compiled_args(self.model, data, self.layout)
-                self._workspaces[compiled] = (_k.compiled_rhs, _k.compiled_post_step, args, data)
-            else:
-                args = _k.ReferenceArgs(self.model, data, self.layout)
-                self._workspaces[compiled] = (_k.reference_rhs, _k.reference_post_step, args, data)
-        rhs, post_step, args, _ = self._workspaces[compiled]
-        return rhs, post_step, args
+        compiled = self._compiled(compiled)
+        ws = self.workspace(compiled)
+        self._latest[compiled] = ws
+        if compiled:
+            return _k.compiled_rhs, _k.compiled_post_step, ws.args
+        return _k.reference_rhs, _k.reference_post_step, ws.args
 
     def pre_step_kernel(self, compiled: bool):
         """The input latch run at the start of every step, or None when the inputs are constant."""
         if self.case.inputs.is_constant:
             return None
-        compiled = bool(compiled) and JIT_ENABLED and _k.capi.AVAILABLE
-        return _k.compiled_pre_step if compiled else _k.reference_pre_step
+        return _k.compiled_pre_step if self._compiled(compiled) else _k.reference_pre_step
 
     def kernel_data(self, compiled: bool) -> mujoco.MjData:
-        """The ``mjData`` the kernels of one path write into (last evaluation's loads,
-        ``xipos``, ``qacc`` ...), for inspection and tests."""
-        self.kernels(compiled)
-        return self._workspaces[bool(compiled) and JIT_ENABLED and _k.capi.AVAILABLE][3]
+        """The ``mjData`` the kernels of the latest :meth:`kernels` call of one path write
+        into (last evaluation's loads, ``xipos``, ``qacc`` ...), for inspection and tests."""
+        compiled = self._compiled(compiled)
+        if compiled not in self._latest:
+            self.kernels(compiled)
+        return self._latest[compiled].data
 
     def _split(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         states = np.atleast_2d(np.asarray(states, dtype=float))
@@ -266,7 +272,6 @@ class MujocoMultibodyEngine(_MujocoEngine):
         #: initial chain joint angles [rad] and rates [rad/s] (the descriptions' theta0, theta_dot0)
         self._chain_theta0 = np.concatenate([c.theta0 for c in sc.chains]) if sc.chains else np.zeros(0)
         self._chain_theta_dot0 = np.concatenate([c.theta_dot0 for c in sc.chains]) if sc.chains else np.zeros(0)
-        self._out_data = mujoco.MjData(model)
 
     def _joint_addresses(self, names: list[str]) -> tuple[np.ndarray, np.ndarray]:
         ids = [self.model.joint(n).id for n in names]
@@ -277,7 +282,7 @@ class MujocoMultibodyEngine(_MujocoEngine):
     def initial_com_B(self) -> tuple[np.ndarray, np.ndarray]:
         """Initial system CoM ``c`` from the hub origin [m] and its hub-frame rate ``c'``
         [m/s] from the initial hinge rates, from the compiled MuJoCo masses."""
-        d = self._out_data
+        d = mujoco.MjData(self.model)  # per call: propagations may run at once
         init = self.case.initial
         d.qpos[:] = self.model.qpos0
         d.qvel[:] = 0.0
@@ -356,7 +361,7 @@ class MujocoMultibodyEngine(_MujocoEngine):
         r_O, v_O = self.frame_origin(states)
         n = qpos.shape[0]
         r_C, v_C = np.empty((n, 3)), np.empty((n, 3))
-        d = self._out_data
+        d = mujoco.MjData(self.model)  # per call: propagations may run at once
         for k in range(n):
             d.qpos[:] = qpos[k]
             d.qvel[:] = qvel[k]

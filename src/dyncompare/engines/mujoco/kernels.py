@@ -27,18 +27,18 @@ frame). The kernels see the model through index
 arrays (see :class:`KernelLayout`), so the point-mass (slide joints) and the multibody
 (free joint + hinges) engines share them.
 
-Compiled arguments (a tuple numba can type; every array is a live view into ``mjData``
-memory or a model constant)::
-
-    (model_addr, data_addr, qpos, qvel, qacc, xipos, xmat, xfrc_applied, ctrl,
-     body_mass, mu, ctrl_value, torque_body, inp, quat_qpos, quat_dof, lin_qpos, lin_dof,
-     xpos, qfrc_applied, hub_body, wheel_act, hinge_dof, in_t, in_v, flags)
+Compiled arguments: a :class:`CompiledArgs` named tuple (numba types it and the kernels
+read it by field name); every array is a live view into one propagation's ``mjData``, that
+propagation's input latch (``inp``, ``ctrl_value``) or a model constant. One
+:class:`Workspace` per propagation owns the ``mjData`` and the latch, so two propagations
+of one engine (e.g. in two threads) never share memory.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -48,6 +48,26 @@ from ...orbits.gravity import point_mass_acceleration
 from . import capi
 
 _gravity_py = point_mass_acceleration.py_func
+
+# flags ------------------------------------------------------------------------------
+F_HAS_FORCE = 0  # an external force at the hub origin
+F_FORCE_N = 1  # the force is given in world axes (else hub axes)
+F_HINGE_TORQUE = 2  # hinge motor torques enter qfrc_applied
+F_GRAVITY_UNIFORM = 3  # case option mujoco_gravity == "uniform"
+F_COM_RELATIVE = 4  # case option mujoco_frame == "com_relative"
+N_FLAGS = 5
+
+# inputs, after the wheel and hinge torques --------------------------------------------
+IN_FORCE = 0  # force (3)
+IN_TORQUE = 3  # torque_B (3)
+
+# xfrc_applied columns ---------------------------------------------------------------
+XFRC_FORCE = 0  # force, world axes (3)
+XFRC_TORQUE = 3  # torque, world axes (3)
+
+# com_relative frame states after qvel ---------------------------------------------------
+FRAME_R = 0  # r_O (3)
+FRAME_V = 3  # v_O (3)
 
 
 @dataclass(frozen=True)
@@ -66,7 +86,8 @@ class KernelLayout:
     mu : float
         Gravitational parameter [m^3/s^2]; 0 turns gravity off.
     ctrl_value : ndarray, shape (nu,)
-        Actuator controls (motor torques [N m]) held over the current step.
+        Actuator controls (motor torques [N m]) held at t = 0 (copied into every
+        :class:`Workspace`).
     torque_body : int
         Body receiving the external torque, -1 for none (no torque at any time).
     hub_body : int
@@ -76,12 +97,13 @@ class KernelLayout:
     hinge_dof : ndarray of int64, shape (n_p,)
         ``qvel`` index of each panel hinge (hinge motor torques enter ``qfrc_applied``).
     inp : ndarray, shape (n_w + n_p + 6,)
-        Inputs held over the current step: wheel torques, hinge torques, force, torque_B.
+        Inputs held at t = 0: wheel torques, hinge torques, force, torque_B (every
+        :class:`Workspace` starts its own latch from a copy).
     in_t, in_v : ndarray, shapes (K,), (K, n_w + n_p + 6)
         The input schedule (:meth:`dyncompare.case.Inputs.packed`).
-    flags : ndarray, shape (5,)
-        ``[has_force, force_in_N, has_hinge_torque, gravity_uniform, com_relative]`` as
-        0.0 / 1.0 (the last two: the case options ``mujoco_gravity == "uniform"`` and
+    flags : ndarray, shape (N_FLAGS,)
+        ``[has_force, force_in_N, has_hinge_torque, gravity_uniform, com_relative]`` (slots
+        ``F_*``) as 0.0 / 1.0 (the last two: the case options ``mujoco_gravity == "uniform"`` and
         ``mujoco_frame == "com_relative"``).
     """
 
@@ -101,12 +123,49 @@ class KernelLayout:
     flags: np.ndarray
 
 
-def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayout) -> tuple:
-    """The argument tuple of :func:`compiled_rhs` / :func:`compiled_post_step`.
+class _CompiledFields(NamedTuple):
+    m_addr: int  # mjModel* as an integer
+    d_addr: int  # mjData* as an integer
+    qpos: np.ndarray
+    qvel: np.ndarray
+    qacc: np.ndarray
+    xipos: np.ndarray
+    xmat: np.ndarray
+    xfrc: np.ndarray  # xfrc_applied
+    ctrl: np.ndarray
+    body_mass: np.ndarray
+    mu: float
+    ctrl_value: np.ndarray  # the workspace's latched controls
+    torque_body: int
+    inp: np.ndarray  # the workspace's latched inputs
+    quat_qpos: np.ndarray
+    quat_dof: np.ndarray
+    lin_qpos: np.ndarray
+    lin_dof: np.ndarray
+    xpos: np.ndarray
+    qfrc_applied: np.ndarray
+    hub_body: int
+    wheel_act: np.ndarray
+    hinge_dof: np.ndarray
+    in_t: np.ndarray
+    in_v: np.ndarray
+    flags: np.ndarray
 
-    The tuple holds views into ``data``; keep ``model`` and ``data`` alive while it is used.
-    """
-    return (
+
+class CompiledArgs(_CompiledFields):
+    """The arguments of :func:`compiled_rhs` / :func:`compiled_pre_step` /
+    :func:`compiled_post_step`, by name. No ``__slots__``: an instance keeps its ``mjData``
+    alive (``_data``) while the kernels hold raw views into it."""
+
+
+def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayout, inp: np.ndarray | None = None,
+                  ctrl_value: np.ndarray | None = None) -> CompiledArgs:
+    """The arguments of the compiled kernels on ``data`` with the input latch ``inp``,
+    ``ctrl_value`` (default: copies of the layout's t = 0 values). The result keeps ``data``
+    alive."""
+    inp = layout.inp.copy() if inp is None else inp
+    ctrl_value = np.array(layout.ctrl_value, dtype=np.float64) if ctrl_value is None else ctrl_value
+    args = CompiledArgs(
         capi.model_address(model),
         capi.data_address(data),
         data.qpos,
@@ -118,9 +177,9 @@ def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayo
         data.ctrl,
         np.ascontiguousarray(model.body_mass, dtype=np.float64),
         float(layout.mu),
-        np.ascontiguousarray(layout.ctrl_value, dtype=np.float64),
+        ctrl_value,
         int(layout.torque_body),
-        layout.inp,
+        inp,
         layout.quat_qpos,
         layout.quat_dof,
         layout.lin_qpos,
@@ -134,6 +193,41 @@ def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayo
         layout.in_v,
         layout.flags,
     )
+    args._data = data
+    return args
+
+
+@dataclass
+class Workspace:
+    """The scratch of one propagation: its own ``mjData``, input latch and kernel arguments.
+
+    Attributes
+    ----------
+    data : mujoco.MjData
+    inp : ndarray (n_w + n_p + 6,)
+        Inputs held over the current step (from the layout's t = 0 values).
+    ctrl_value : ndarray (nu,)
+        Motor controls held over the current step.
+    args : CompiledArgs or ReferenceArgs
+        What the path's kernels take.
+    """
+
+    data: mujoco.MjData
+    inp: np.ndarray
+    ctrl_value: np.ndarray
+    args: object
+
+
+def workspace(model: mujoco.MjModel, layout: KernelLayout, compiled: bool) -> Workspace:
+    """A fresh :class:`Workspace` for one propagation of the compiled or the reference path."""
+    data = mujoco.MjData(model)
+    inp = layout.inp.copy()
+    ctrl_value = np.array(layout.ctrl_value, dtype=np.float64)
+    if compiled:
+        args = compiled_args(model, data, layout, inp, ctrl_value)
+    else:
+        args = ReferenceArgs(model, data, layout, inp, ctrl_value)
+    return Workspace(data, inp, ctrl_value, args)
 
 
 # ----------------------------------------------------------------------------------------
@@ -143,9 +237,12 @@ def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayo
 @jit
 def compiled_rhs(t, y, args, ydot):
     """``dy/dt`` at ``(t, y)`` through MuJoCo's C API (see the module docstring)."""
-    (m_addr, d_addr, qpos, qvel, qacc, xipos, xmat, xfrc, ctrl, body_mass, mu, ctrl_value,
-     torque_body, inp, quat_qpos, quat_dof, lin_qpos, lin_dof, xpos, qfrc_applied, hub_body,
-     wheel_act, hinge_dof, in_t, in_v, flags) = args  # fmt: skip
+    qpos, qvel, qacc, xipos, xmat, xfrc, ctrl = args.qpos, args.qvel, args.qacc, args.xipos, args.xmat, args.xfrc, args.ctrl
+    body_mass, mu, ctrl_value, torque_body, inp = args.body_mass, args.mu, args.ctrl_value, args.torque_body, args.inp
+    quat_qpos, quat_dof, lin_qpos, lin_dof = args.quat_qpos, args.quat_dof, args.lin_qpos, args.lin_dof
+    xpos, qfrc_applied, hub_body, wheel_act, hinge_dof = args.xpos, args.qfrc_applied, args.hub_body, args.wheel_act, args.hinge_dof
+    flags = args.flags
+    m_addr, d_addr = args.m_addr, args.d_addr
     m = capi.as_voidptr(m_addr)
     d = capi.as_voidptr(d_addr)
     nq = qpos.shape[0]
@@ -164,30 +261,32 @@ def compiled_rhs(t, y, args, ydot):
         for j in range(6):
             xfrc[i, j] = 0.0
     if mu != 0.0:
-        if flags[3] == 0.0 and flags[4] == 0.0:
+        if flags[F_GRAVITY_UNIFORM] == 0.0 and flags[F_COM_RELATIVE] == 0.0:
             for i in range(1, xfrc.shape[0]):
                 mass = body_mass[i]
                 if mass > 0.0:
                     gx, gy, gz = point_mass_acceleration(mu, xipos[i, 0], xipos[i, 1], xipos[i, 2])
-                    xfrc[i, 0] = mass * gx
-                    xfrc[i, 1] = mass * gy
-                    xfrc[i, 2] = mass * gz
+                    xfrc[i, XFRC_FORCE] = mass * gx
+                    xfrc[i, XFRC_FORCE + 1] = mass * gy
+                    xfrc[i, XFRC_FORCE + 2] = mass * gz
         else:
-            _gravity_options(mu, y, nq + nv, body_mass, xipos, xfrc, flags[3] != 0.0, flags[4] != 0.0)
+            _gravity_options(mu, y, nq + nv, body_mass, xipos, xfrc, flags[F_GRAVITY_UNIFORM] != 0.0,
+                             flags[F_COM_RELATIVE] != 0.0)
     o = wheel_act.shape[0] + hinge_dof.shape[0]
     if torque_body >= 0:
         for r in range(3):
-            xfrc[torque_body, 3 + r] = (
-                xmat[torque_body, 3 * r] * inp[o + 3]
-                + xmat[torque_body, 3 * r + 1] * inp[o + 4]
-                + xmat[torque_body, 3 * r + 2] * inp[o + 5]
+            xfrc[torque_body, XFRC_TORQUE + r] = (
+                xmat[torque_body, 3 * r] * inp[o + IN_TORQUE]
+                + xmat[torque_body, 3 * r + 1] * inp[o + IN_TORQUE + 1]
+                + xmat[torque_body, 3 * r + 2] * inp[o + IN_TORQUE + 2]
             )
-    if flags[0] != 0.0:
-        _apply_hub_force(hub_body, inp[o : o + 3], flags[1] != 0.0, xpos, xipos, xmat, xfrc)
-    if flags[2] != 0.0:
+    if flags[F_HAS_FORCE] != 0.0:
+        _apply_hub_force(hub_body, inp[o + IN_FORCE : o + IN_FORCE + 3], flags[F_FORCE_N] != 0.0, xpos, xipos, xmat,
+                         xfrc)
+    if flags[F_HINGE_TORQUE] != 0.0:
         for k in range(hinge_dof.shape[0]):
             qfrc_applied[hinge_dof[k]] = inp[wheel_act.shape[0] + k]
-    if flags[4] != 0.0:
+    if flags[F_COM_RELATIVE] != 0.0:
         _com_frame(y, nq + nv, body_mass, xfrc, ydot)
     for i in range(ctrl.shape[0]):
         ctrl[i] = ctrl_value[i]
@@ -224,12 +323,12 @@ def _apply_hub_force(hub, force, in_N, xpos, xipos, xmat, xfrc):
     ax = xpos[hub, 0] - xipos[hub, 0]
     ay = xpos[hub, 1] - xipos[hub, 1]
     az = xpos[hub, 2] - xipos[hub, 2]
-    xfrc[hub, 0] += fx
-    xfrc[hub, 1] += fy
-    xfrc[hub, 2] += fz
-    xfrc[hub, 3] += ay * fz - az * fy
-    xfrc[hub, 4] += az * fx - ax * fz
-    xfrc[hub, 5] += ax * fy - ay * fx
+    xfrc[hub, XFRC_FORCE] += fx
+    xfrc[hub, XFRC_FORCE + 1] += fy
+    xfrc[hub, XFRC_FORCE + 2] += fz
+    xfrc[hub, XFRC_TORQUE] += ay * fz - az * fy
+    xfrc[hub, XFRC_TORQUE + 1] += az * fx - ax * fz
+    xfrc[hub, XFRC_TORQUE + 2] += ax * fy - ay * fx
 
 
 @jit(inline="always")
@@ -242,7 +341,7 @@ def _gravity_options(mu, y, o, body_mass, xipos, xfrc, uniform, com_relative):
     """
     ox, oy, oz = 0.0, 0.0, 0.0
     if com_relative:
-        ox, oy, oz = y[o], y[o + 1], y[o + 2]
+        ox, oy, oz = y[o + FRAME_R], y[o + FRAME_R + 1], y[o + FRAME_R + 2]
     if uniform:
         mt, sx, sy, sz = 0.0, 0.0, 0.0, 0.0
         for i in range(1, xfrc.shape[0]):
@@ -256,17 +355,17 @@ def _gravity_options(mu, y, o, body_mass, xipos, xfrc, uniform, com_relative):
         for i in range(1, xfrc.shape[0]):
             mass = body_mass[i]
             if mass > 0.0:
-                xfrc[i, 0] = mass * gx
-                xfrc[i, 1] = mass * gy
-                xfrc[i, 2] = mass * gz
+                xfrc[i, XFRC_FORCE] = mass * gx
+                xfrc[i, XFRC_FORCE + 1] = mass * gy
+                xfrc[i, XFRC_FORCE + 2] = mass * gz
         return
     for i in range(1, xfrc.shape[0]):
         mass = body_mass[i]
         if mass > 0.0:
             gx, gy, gz = point_mass_acceleration(mu, ox + xipos[i, 0], oy + xipos[i, 1], oz + xipos[i, 2])
-            xfrc[i, 0] = mass * gx
-            xfrc[i, 1] = mass * gy
-            xfrc[i, 2] = mass * gz
+            xfrc[i, XFRC_FORCE] = mass * gx
+            xfrc[i, XFRC_FORCE + 1] = mass * gy
+            xfrc[i, XFRC_FORCE + 2] = mass * gz
 
 
 @jit(inline="always")
@@ -276,31 +375,31 @@ def _com_frame(y, o, body_mass, xfrc, ydot):
     rest in the frame), and the frame origin's derivatives ``(v_O, a_C)`` into ``ydot[o:o+6]``."""
     mt, fx, fy, fz = 0.0, 0.0, 0.0, 0.0
     for i in range(1, xfrc.shape[0]):
-        fx += xfrc[i, 0]
-        fy += xfrc[i, 1]
-        fz += xfrc[i, 2]
+        fx += xfrc[i, XFRC_FORCE]
+        fy += xfrc[i, XFRC_FORCE + 1]
+        fz += xfrc[i, XFRC_FORCE + 2]
         if body_mass[i] > 0.0:
             mt += body_mass[i]
     ax, ay, az = fx / mt, fy / mt, fz / mt
     for i in range(1, xfrc.shape[0]):
         mass = body_mass[i]
         if mass > 0.0:
-            xfrc[i, 0] -= mass * ax
-            xfrc[i, 1] -= mass * ay
-            xfrc[i, 2] -= mass * az
-    ydot[o] = y[o + 3]
-    ydot[o + 1] = y[o + 4]
-    ydot[o + 2] = y[o + 5]
-    ydot[o + 3] = ax
-    ydot[o + 4] = ay
-    ydot[o + 5] = az
+            xfrc[i, XFRC_FORCE] -= mass * ax
+            xfrc[i, XFRC_FORCE + 1] -= mass * ay
+            xfrc[i, XFRC_FORCE + 2] -= mass * az
+    ydot[o + FRAME_R] = y[o + FRAME_V]
+    ydot[o + FRAME_R + 1] = y[o + FRAME_V + 1]
+    ydot[o + FRAME_R + 2] = y[o + FRAME_V + 2]
+    ydot[o + FRAME_V] = ax
+    ydot[o + FRAME_V + 1] = ay
+    ydot[o + FRAME_V + 2] = az
 
 
 @jit
 def compiled_pre_step(t, y, args):
     """Latch the inputs held over the step starting at ``t`` [s] into ``inp`` and the wheel
     motor controls (a switch within half a nanosecond of ``t`` counts as reached)."""
-    ctrl_value, inp, wheel_act, in_t, in_v = args[11], args[13], args[21], args[23], args[24]
+    ctrl_value, inp, wheel_act, in_t, in_v = args.ctrl_value, args.inp, args.wheel_act, args.in_t, args.in_v
     k = 0
     while k + 1 < in_t.shape[0] and in_t[k + 1] <= t + 0.5e-9:
         k += 1
@@ -313,7 +412,7 @@ def compiled_pre_step(t, y, args):
 @jit
 def compiled_post_step(y, args):
     """Divide each free-joint quaternion of the completed state by its norm; returns 0."""
-    quat_qpos = args[14]
+    quat_qpos = args.quat_qpos
     for k in range(quat_qpos.shape[0]):
         a = quat_qpos[k]
         n = math.sqrt(y[a] * y[a] + y[a + 1] * y[a + 1] + y[a + 2] * y[a + 2] + y[a + 3] * y[a + 3])
@@ -334,8 +433,15 @@ class ReferenceArgs:
     model: mujoco.MjModel
     data: mujoco.MjData
     layout: KernelLayout
+    #: the input latch of this workspace (default: copies of the layout's t = 0 values)
+    inp: np.ndarray | None = None
+    ctrl_value: np.ndarray | None = None
 
     def __post_init__(self):
+        if self.inp is None:
+            self.inp = self.layout.inp.copy()
+        if self.ctrl_value is None:
+            self.ctrl_value = np.array(self.layout.ctrl_value, dtype=np.float64)
         self.massive = [i for i in range(1, self.model.nbody) if self.model.body_mass[i] > 0.0]
 
 
@@ -357,28 +463,29 @@ def reference_rhs(t: float, y: np.ndarray, args: ReferenceArgs, ydot: np.ndarray
         d.qpos[a : a + 4] = _unit_quaternion(y[a : a + 4])
     mujoco.mj_fwdPosition(m, d)
     d.xfrc_applied[:] = 0.0
-    uniform, com_relative = lay.flags[3] != 0.0, lay.flags[4] != 0.0
+    uniform, com_relative = lay.flags[F_GRAVITY_UNIFORM] != 0.0, lay.flags[F_COM_RELATIVE] != 0.0
     if lay.mu != 0.0 and not (uniform or com_relative):
         for i in args.massive:
             mass = float(m.body_mass[i])
             g = _gravity_py(lay.mu, float(d.xipos[i, 0]), float(d.xipos[i, 1]), float(d.xipos[i, 2]))
-            d.xfrc_applied[i, 0:3] = (mass * g[0], mass * g[1], mass * g[2])
+            d.xfrc_applied[i, XFRC_FORCE : XFRC_FORCE + 3] = (mass * g[0], mass * g[1], mass * g[2])
     elif lay.mu != 0.0:
         _gravity_options.py_func(lay.mu, y, nq + nv, m.body_mass, d.xipos, d.xfrc_applied, uniform, com_relative)
     o = lay.wheel_act.shape[0] + lay.hinge_dof.shape[0]
     if lay.torque_body >= 0:
         R = d.xmat[lay.torque_body].reshape(3, 3)
-        tau = lay.inp[o + 3 : o + 6]
+        tau = args.inp[o + IN_TORQUE : o + IN_TORQUE + 3]
         for r in range(3):
-            d.xfrc_applied[lay.torque_body, 3 + r] = R[r, 0] * tau[0] + R[r, 1] * tau[1] + R[r, 2] * tau[2]
-    if lay.flags[0] != 0.0:
-        _apply_hub_force.py_func(lay.hub_body, lay.inp[o : o + 3], lay.flags[1] != 0.0, d.xpos, d.xipos,
+            d.xfrc_applied[lay.torque_body, XFRC_TORQUE + r] = R[r, 0] * tau[0] + R[r, 1] * tau[1] + R[r, 2] * tau[2]
+    if lay.flags[F_HAS_FORCE] != 0.0:
+        _apply_hub_force.py_func(lay.hub_body, args.inp[o + IN_FORCE : o + IN_FORCE + 3], lay.flags[F_FORCE_N] != 0.0,
+                                 d.xpos, d.xipos,
                                  d.xmat.reshape(-1, 9), d.xfrc_applied)
-    if lay.flags[2] != 0.0:
-        d.qfrc_applied[lay.hinge_dof] = lay.inp[lay.wheel_act.shape[0] : o]
+    if lay.flags[F_HINGE_TORQUE] != 0.0:
+        d.qfrc_applied[lay.hinge_dof] = args.inp[lay.wheel_act.shape[0] : o]
     if com_relative:
         _com_frame.py_func(y, nq + nv, m.body_mass, d.xfrc_applied, ydot)
-    d.ctrl[:] = lay.ctrl_value
+    d.ctrl[:] = args.ctrl_value
     mujoco.mj_fwdVelocity(m, d)
     if m.nu > 0:  # no actuators: qfrc_actuator stays zero
         mujoco.mj_fwdActuation(m, d)
@@ -399,8 +506,8 @@ def reference_pre_step(t: float, y: np.ndarray, args: ReferenceArgs) -> None:
     """Latch the inputs held over the step starting at ``t`` [s] (as :func:`compiled_pre_step`)."""
     lay = args.layout
     k = max(int(np.searchsorted(lay.in_t, t + 0.5e-9, side="right")) - 1, 0)
-    lay.inp[:] = lay.in_v[k]
-    lay.ctrl_value[lay.wheel_act] = lay.inp[: lay.wheel_act.shape[0]]
+    args.inp[:] = lay.in_v[k]
+    args.ctrl_value[lay.wheel_act] = args.inp[: lay.wheel_act.shape[0]]
 
 
 def reference_post_step(y: np.ndarray, args: ReferenceArgs) -> int:
