@@ -89,6 +89,8 @@ BY_MODULE = {
     "test_torque_rwpanels": "physics",
     "test_sweep": "physics",
     "test_flex_panels": "physics",
+    "test_gravity_options": "physics",
+    "test_floors": "physics",
 }
 
 _CATEGORY = pytest.StashKey[dict]()  # nodeid -> category

@@ -35,6 +35,15 @@ NAMED_CHANGES = {
     ("scenarioCompareOrbitMultibody", "/parameters/panel_layout"): (
         "new parameter (issue 13): the layout of the panels, default 'outboard', the baseline's geometry"
     ),
+    # issue 12 items 5-6 (experiments branch): new keys only, every existing value unchanged
+    **{("scenarioCompareOrbitMultibody", f"/parameters/{k}"): "new notebook parameter (engine options, floor ensemble)"
+       for k in ("mujoco_gravity", "bsm_gravity_gradient", "mujoco_frame", "floor_ensemble_draws",
+                 "floor_ensemble_orbits")},
+    **{("scenarioCompareOrbitMultibody", f"/{k}"): "new block: the gravity experiment and the floor ensemble"
+       for k in ("compact_floor_ensemble", "gravity_experiment", "gravity_gradient_along_trajectory")},
+    **{("scenarioCompareTorque", f"/{k}"): "new key: the floor ensemble per dt and MuJoCo in the com_relative frame"
+       for k in ("mujoco_motion_floor_ensemble_by_dt", "mujoco_motion_floor_ensemble_horizon_s",
+                 "mujoco_motion_floor_dt_exponent", "mujoco_com_relative_motion_attitude_max_rad")},
 }
 #: scenario -> parameters passed so that the run reproduces the baseline's model, each a
 #: NAMED change of that scenario's defaults

@@ -8,7 +8,8 @@ evaluation the coupled equations are reduced to the 6x6 hub system
 
 which is solved by the Schur complement, after which every effector back-substitutes
 for its own second derivatives (physics.md sections 2-5). Gravity is a point-mass field
-evaluated once at the system CoM and applied uniformly (no gravity-gradient torque).
+evaluated once at the system CoM and applied uniformly (no gravity-gradient torque, unless
+the case option ``bsm_gravity_gradient`` adds one: :mod:`.gravity_gradient`).
 
 Two paths compute the same thing: the reference path (this module and
 :mod:`.effectors`, numpy, one object per effector) and the compiled path
@@ -16,6 +17,8 @@ Two paths compute the same thing: the reference path (this module and
 """
 
 from __future__ import annotations
+
+import copy
 
 import numpy as np
 
@@ -25,6 +28,7 @@ from ...jit import JIT_ENABLED
 from ...orbits.gravity import gravity_field
 from ...spacecraft import Spacecraft
 from ..base import Engine, Trajectory
+from . import gravity_gradient as gg
 from . import kernel
 from .chain import HingedChainEffector
 from .effectors import HingedPanelEffector, ReactionWheelEffector
@@ -55,11 +59,15 @@ class BsmEngine(Engine):
         self.spacecraft = spacecraft
         self.mu = case.mu
         self.translational_only = case.translational_only
+        #: case option: "none", "bodies" or "system_inertia" (:mod:`.gravity_gradient`)
+        self.gravity_gradient = case.options.bsm_gravity_gradient
+        if self.translational_only and self.gravity_gradient != "none":
+            raise ValueError(f"bsm_gravity_gradient = {self.gravity_gradient!r} is invalid for a translational_only "
+                             "case (no attitude): expected 'none'")
         hub = spacecraft.hub
         self.m_hub = hub.mass
         self.r_hub = hub.r_BcB_B
-        rt = skew(self.r_hub)
-        self.I_hub = spacecraft.bsm_hub_inertia + self.m_hub * rt @ rt.T
+        self.I_hub = kernel.hub_inertia_B(spacecraft)
         self.n_wheels, self.n_panels = len(spacecraft.wheels), len(spacecraft.panels)
         init = case.initial
         offset = 12
@@ -83,7 +91,7 @@ class BsmEngine(Engine):
         self.force_frame_N = case.inputs.force_frame == "N"
         self.has_force = not case.inputs.force.is_zero
         self.apply_inputs(0.0)
-        self._packed = None
+        self._model: kernel.BsmModel | None = None
 
     def apply_inputs(self, t: float) -> None:
         """Latch the inputs held from ``t`` [s] (reference path; the compiled path's pre-step
@@ -187,6 +195,8 @@ class BsmEngine(Engine):
         if self.has_force:
             v_tr += BN @ self.force_in if self.force_frame_N else self.force_in
         v_rot += -np.cross(omega, inertia @ omega) - inertia_prime @ omega + np.cross(c, F_g_B) + self.tau_B
+        if self.gravity_gradient != "none" and self.mu != 0.0:
+            v_rot += self.gravity_gradient_B(y, BN, m, c, inertia)
         A_inv = np.linalg.inv(A)
         omega_dot = np.linalg.inv(D - C @ A_inv @ B) @ (v_rot - C @ A_inv @ v_tr)
         rddot_B = A_inv @ (v_tr - B @ omega_dot)
@@ -197,6 +207,24 @@ class BsmEngine(Engine):
         rddot_B_back = BN @ ydot[3:6]  # effectors receive the inertial-frame value back
         for e in self.effectors:
             e.derivatives(y, rddot_B_back, omega_dot, ydot)
+
+    def gravity_gradient_B(self, y: np.ndarray, BN: np.ndarray, m: float, c: np.ndarray,
+                           inertia: np.ndarray) -> np.ndarray:
+        """The gravity-gradient torque of the case option [N m], B axes (:mod:`.gravity_gradient`):
+        over the hub and panel CoMs (``bodies``) or from the system inertia about the CoM
+        (``system_inertia``); ``inertia`` is the system inertia about B."""
+        if self.gravity_gradient == "bodies":
+            masses, points = [self.m_hub], [self.r_hub]
+            for e in self.effectors:
+                if isinstance(e, HingedPanelEffector):
+                    masses.append(e.m)
+                    points.append(e._frames(y)[6])
+                elif isinstance(e, HingedChainEffector):
+                    masses += [e.m] * e.n
+                    points += list(e.kinematics(y).r)
+            return gg.bodies_torque_B(self.mu, y[0:3], BN, masses, points, c)
+        r_C = y[0:3] + BN.T @ c
+        return gg.system_inertia_torque_B(self.mu, r_C, BN, gg.inertia_about_com(inertia, m, c))
 
     def post_step_reference(self, y: np.ndarray) -> int:
         """MRP shadow switch after a completed step (``|sigma| > 1``, strict)."""
@@ -209,18 +237,37 @@ class BsmEngine(Engine):
         return 0
 
     # ------------------------------------------------------------------ kernels
-    def packed(self):
-        """The model as float64 arrays for the compiled kernel (see :mod:`.kernel`)."""
-        if self._packed is None:
-            self._packed = kernel.pack(self)
-        return self._packed
+    def kernel_model(self) -> kernel.BsmModel:
+        """The case's constants as float64 arrays for the compiled kernel (:func:`.kernel.pack`
+        of the case; built once, read-only, shared by every propagation)."""
+        if self._model is None:
+            self._model = kernel.pack(self.case)
+        return self._model
+
+    def workspace(self) -> kernel.BsmWorkspace:
+        """Fresh scratch (matrices, vectors, per-panel terms, input latch, chain work) for one
+        propagation of the compiled kernel."""
+        return kernel.workspace(self.kernel_model())
+
+    def reference_workspace(self) -> "BsmEngine":
+        """The reference path's per-propagation state: a shallow copy of this engine with its
+        own effector objects (their input and caches) and input latch, latched at t = 0."""
+        ws = copy.copy(self)
+        ws.effectors = [copy.copy(e) for e in self.effectors]
+        ws.u_now = self.u_now.copy()
+        ws.apply_inputs(0.0)
+        return ws
 
     def kernels(self, compiled: bool):
+        """``(rhs, post_step, args)``; the compiled ``args`` are the shared model and a fresh
+        :meth:`workspace`, the reference ``args`` a fresh :meth:`reference_workspace`, so
+        every call (every propagation) has its own scratch."""
         if compiled:
+            args = kernel.KernelArgs(self.kernel_model(), self.workspace())
             if self.translational_only:
-                return kernel.rhs_translational, kernel.post_step_translational, self.packed()
-            return kernel.rhs, kernel.post_step, self.packed()
-        return _reference_rhs, _reference_post_step, self
+                return kernel.rhs_translational, kernel.post_step_translational, args
+            return kernel.rhs, kernel.post_step, args
+        return _reference_rhs, _reference_post_step, self.reference_workspace()
 
     def norm_groups(self) -> np.ndarray:
         """Basilisk's adaptive error groups of its ``spacecraft``: one whole-vector norm per
@@ -255,7 +302,8 @@ class BsmEngine(Engine):
         v_CN_N = np.empty((n, 3))
         if self.spacecraft.chains and JIT_ENABLED:
             # compiled: a chain case records every step, and the reference loop takes ~1 ms per sample
-            kernel.system_com_states(np.ascontiguousarray(states, dtype=float), self.packed(), r_CN_N, v_CN_N)
+            args = kernel.KernelArgs(self.kernel_model(), self.workspace())
+            kernel.system_com_states(np.ascontiguousarray(states, dtype=float), args, r_CN_N, v_CN_N)
         else:
             for k, y in enumerate(states):
                 _, c, c_prime, _, _ = self.mass_properties(y)
