@@ -248,6 +248,24 @@ def run(module, show_plots: bool = False, save_json: bool = False, save_timing: 
     return finish_run(module.NAME, result, save_json, show_plots, timing, module.TIMING_HEADER)
 
 
+def entry_points(module_name: str):
+    """``(run, bench)`` of the scenario module ``module_name``: :func:`run` and :func:`bench`
+    bound to it (``run, bench = common.entry_points(__name__)`` in a scenario module)."""
+    import sys
+
+    def run_scenario(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None,
+                     **params: Any) -> ScenarioResult:
+        return run(sys.modules[module_name], show_plots, save_json, save_timing, results_dir, **params)
+
+    def bench_scenario(regime: str | None = None, trials: int = 5, **params: Any) -> dict[str, Any]:
+        return bench(sys.modules[module_name], regime, trials, **params)
+
+    run_scenario.__doc__ = f"Run {module_name.rsplit('.', 1)[-1]} (:func:`dyncompare.scenarios.common.run`)."
+    bench_scenario.__doc__ = f"Runtime protocol on a timed case (:func:`dyncompare.scenarios.common.bench`)."
+    run_scenario.__name__, bench_scenario.__name__ = "run", "bench"
+    return run_scenario, bench_scenario
+
+
 def finish_run(name: str, result: ScenarioResult, save_json: bool, show_plots: bool,
                timing_rows: list[tuple[str, dict]] | None = None, first_header: str = "Case") -> ScenarioResult:
     """The end of every scenario ``run``: the runtime table from ``(label, bench)`` rows, all

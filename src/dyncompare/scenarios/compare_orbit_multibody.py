@@ -213,17 +213,4 @@ def check_experiments(summary: dict[str, Any], p: dict[str, Any]) -> None:
                 1e-3 * ens["mujoco_ulp_sensitivity_rad"]["median"])
 
 
-def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None, **params):
-    """Run the scenario (:func:`.common.run`)."""
-    return common.run(_this(), show_plots, save_json, save_timing, results_dir, **params)
-
-
-def bench(regime: str | None = None, trials: int = 5, **params: Any) -> dict[str, Any]:
-    """Runtime protocol on one regime (:func:`.common.bench`)."""
-    return common.bench(_this(), regime, trials, **params)
-
-
-def _this():
-    import sys
-
-    return sys.modules[__name__]
+run, bench = common.entry_points(__name__)

@@ -290,17 +290,4 @@ def check_floor_ensemble(summary: dict[str, Any]) -> None:
             summary["mujoco_com_relative_motion_attitude_max_rad"], 1e-3 * ref["median"])
 
 
-def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None, **params):
-    """Run the scenario (:func:`.common.run`)."""
-    return common.run(_this(), show_plots, save_json, save_timing, results_dir, **params)
-
-
-def bench(regime: str | None = None, trials: int = 5, **params: Any) -> dict[str, Any]:
-    """Runtime protocol on one motion (:func:`.common.bench`)."""
-    return common.bench(_this(), regime, trials, **params)
-
-
-def _this():
-    import sys
-
-    return sys.modules[__name__]
+run, bench = common.entry_points(__name__)
