@@ -34,7 +34,7 @@ BASILISK_REFERENCE_FIGURES = {
         "runtime_bsm_s": 0.0120,
         "runtime_mujoco_s": 0.0163,
     },
-    # series.md: nHingedRigidBodyStateEffector vs MJScene over the 8 s window, per N (case label) and the
+    # Basilisk's series documentation: nHingedRigidBodyStateEffector vs MJScene over the 8 s window, per N (case label) and the
     # largest over N = 1 ... 32 (at N = 1); NDOF vs nHinged <= 3.6e-14 at every N
     "scenarioCompareFlexPanels": {
         "cross_engine_attitude_max_rad": 4.15e-13,

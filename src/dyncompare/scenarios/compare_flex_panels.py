@@ -2,7 +2,7 @@
 
 A free-floating hub carries two arrays, each a serial chain of N rigid segments on
 torsional spring-damper joints (:class:`~dyncompare.spacecraft.chain.HingedChain`,
-series.md). One case per N in ``n_segments_list``; each runs on both engines over the
+Basilisk's series). One case per N in ``n_segments_list``; each runs on both engines over the
 accuracy window with every step recorded, at the step of the rule
 ``dt(N) = min(dt, T_n(N) / 200)`` (``T_n`` the period of one segment on one joint, the
 step in Basilisk's whole nanoseconds). The summary has one row per N: the hub attitude
@@ -11,7 +11,7 @@ hinge bodies), and, when timing runs (``save_timing``), the cost per RK4 step of
 engine on ``timing_steps`` steps with its affine fit ``cost = a + b N``.
 
 Both engines start the system centre of mass at rest at the origin (Basilisk's BSM does
-the same; its MJScene starts the hub origin at rest instead, series.md). Every step is
+the same; its MJScene starts the hub origin at rest instead). Every step is
 recorded, so the scenario has no ``record_dt``; ``dt`` is the largest step the rule
 allows. The DOF axis of the rows and figure is Basilisk's script's, ``6 + 4 N`` (the
 mechanical degrees of freedom are 6 + 2 N).

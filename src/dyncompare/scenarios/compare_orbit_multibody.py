@@ -39,13 +39,13 @@ PARAMETERS: list[Param] = (
 
 def _check(p: dict[str, Any]) -> None:
     check_spacecraft_parameters(p)
-    experiments.check_parameters(p)
     tf = horizon(p)
     if tf < p["record_dt"]:
         raise ValueError(
             f"parameter 'n_orbits' = {p['n_orbits']!r} is invalid: the horizon {tf:.6g} s is shorter than "
             f"record_dt = {p['record_dt']!r} s"
         )
+    experiments.check_parameters(p)
 
 
 def validate_parameters(**params: Any) -> dict[str, Any]:

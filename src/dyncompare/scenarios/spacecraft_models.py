@@ -15,7 +15,7 @@ from .parameters import Param
 
 WHEEL_NAMES = ("rw_x", "rw_y", "rw_z")
 PANEL_NAMES = ("panel_px", "panel_mx")  # order: +x panel, -x panel
-#: where panels and chains extend from their root hinges (series.md, "Conventions that differ"):
+#: where panels and chains extend from their root hinges (Basilisk's series scripts):
 #: ``toward_minus_x`` both toward -x (the +x one folds back across the hub), as Basilisk's
 #: RwPanels, FlexPanels and Pareto scripts build them; ``outboard`` each away from the hub, as
 #: Basilisk's OrbitMultibody does

@@ -97,7 +97,7 @@ class ReactionWheel:
     mass : float
         Mass of the MuJoCo wheel body [kg] (the balanced BSM wheel carries none).
 
-    Motor torques and initial speeds belong to a :class:`~dyncompare.case.Case`.
+    Motor torques and initial speeds belong to the case (dyncompare.case.Case).
     """
 
     name: str
@@ -146,7 +146,7 @@ class HingedPanel:
     dcm_HB : ndarray (3, 3)
         Hinge frame H relative to B; the H 2-axis is the hinge axis.
 
-    Deflections, rates and hinge motor torques belong to a :class:`~dyncompare.case.Case`.
+    Deflections, rates and hinge motor torques belong to the case (dyncompare.case.Case).
     """
 
     name: str

@@ -204,7 +204,7 @@ class VarMassSpacecraft:
     thruster : Thruster or None
     use_thruster : bool
         True: the thruster pushes and draws its mass flow; False: no thrust, the same mass
-        flow leaves as a leak (series.md's variant).
+        flow leaves as a leak (the series' variant).
     leak_rate : float
         Extra leak [kg/s], >= 0, added to the mass flow (default 0).
     """
@@ -255,7 +255,7 @@ class VarMassSpacecraft:
 
 
 def series_spacecraft(use_thruster: bool = True) -> VarMassSpacecraft:
-    """The scenarioCompareVariableMass spacecraft of series.md (Basilisk's script defaults)."""
+    """The scenarioCompareVariableMass spacecraft of Basilisk's series (Basilisk's script defaults)."""
     r_T = np.array([0.0, 0.0, -0.8])
     k, c = 10.939036, 0.0859930
     return VarMassSpacecraft(

@@ -275,7 +275,7 @@ class HingedChainEffector:
     # ------------------------------------------------------------------ diagnostics
     def momentum_and_energy(self, y, omega):
         """Angular momentum about B [kg m^2/s] (B components, velocities relative to the point B)
-        and kinetic + spring energy [J] of the chain (physics.md section 6 for one body)."""
+        and kinetic + spring energy [J] of the chain (:doc:`equations </book/equations>` for one body)."""
         kin = self.kinematics(y)
         H = np.zeros(3)
         E = 0.5 * self.chain.k * float(kin.theta @ kin.theta)

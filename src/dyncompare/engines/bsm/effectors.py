@@ -1,7 +1,7 @@
 """State effectors of the back-substitution engine, reference (numpy) implementation.
 
 Each effector owns a slice of the state vector and implements the three parts of the
-back-substitution method (physics.md sections 2-4):
+back-substitution method (:doc:`equations </book/equations>`):
 
 1. ``mass_properties``: its mass, CoM, inertia about B and their B-frame rates;
 2. ``contributions``: its blocks ``[A_j], [B_j], [C_j], [D_j], v_tr_j, v_rot_j`` after

@@ -7,7 +7,7 @@ evaluation the coupled equations are reduced to the 6x6 hub system
     [A B; C D] [rddot_B; omega_dot] = [v_tr; v_rot]
 
 which is solved by the Schur complement, after which every effector back-substitutes
-for its own second derivatives (physics.md sections 2-5). Gravity is a point-mass field
+for its own second derivatives (:doc:`equations </book/equations>`). Gravity is a point-mass field
 evaluated once at the system CoM and applied uniformly (no gravity-gradient torque, unless
 the case option ``bsm_gravity_gradient`` adds one: :mod:`.gravity_gradient`).
 
@@ -140,7 +140,7 @@ class BsmEngine(Engine):
         return m, mc / m, mc_prime / m, inertia, inertia_prime
 
     def initial_state(self) -> np.ndarray:
-        """Hub state from the CoM initial conditions (physics.md section 1)."""
+        """Hub state from the CoM initial conditions (:doc:`equations </book/equations>`)."""
         y = np.zeros(self.n_state)
         init = self.case.initial
         y[0:3] = init.r_CN_N
@@ -161,7 +161,7 @@ class BsmEngine(Engine):
         return gravity_field(self.mu, r_N) if self.mu != 0.0 else np.zeros(3)
 
     def derivative_reference(self, y: np.ndarray, ydot: np.ndarray) -> None:
-        """One BSM derivative evaluation, in Basilisk's order (physics.md 2.5)."""
+        """One BSM derivative evaluation, in Basilisk's order (:doc:`equations </book/equations>`)."""
         if self.translational_only:
             ydot[0:3] = y[3:6]
             ydot[3:6] = self.gravity_N(y[0:3])
@@ -338,7 +338,7 @@ class BsmEngine(Engine):
     # ------------------------------------------------------------------ diagnostics
     def momentum_and_energy(self, y: np.ndarray):
         """Rotational angular momentum about the system CoM (N frame) [kg m^2/s] and
-        rotational energy [J] of a state (physics.md section 6)."""
+        rotational energy [J] of a state (:doc:`equations </book/equations>`)."""
         sigma, omega = y[6:9], y[9:12]
         NB = mrp_to_dcm(sigma).T
         m, c, c_prime, _, _ = self.mass_properties(y)

@@ -212,7 +212,7 @@ def _inv3(M, out):
 
 @jit(inline="always")
 def _mrp_to_dcm(s, out):
-    """[BN] of an MRP (physics.md section 1)."""
+    """[BN] of an MRP (:doc:`equations </book/equations>`)."""
     s1, s2, s3 = s[0], s[1], s[2]
     q = s1 * s1 + s2 * s2 + s3 * s3
     den = (1.0 + q) * (1.0 + q)
@@ -549,7 +549,7 @@ def _back_substitution(y, wheels, panels, pan, inp, chains, chain_work, rddot, w
 
 @jit
 def rhs(t, y, args, ydot):
-    """BSM derivative evaluation (physics.md 2.5), compiled."""
+    """BSM derivative evaluation (:doc:`equations </book/equations>`), compiled."""
     model, ws = args
     hub, wheels, panels, flags, chains = model.hub, model.wheels, model.panels, model.flags, model.chains
     mats, vecs, pan, inp, chain_work = ws.mats, ws.vecs, ws.pan, ws.inp, ws.chain_work

@@ -1,5 +1,5 @@
 """MuJoCo side of a hinged chain: nested hinge bodies generated from a
-:class:`~dyncompare.spacecraft.chain.HingedChain` (series.md, scenarioCompareFlexPanels).
+:class:`~dyncompare.spacecraft.chain.HingedChain` (scenarioCompareFlexPanels).
 
 Segment ``i`` is a child body of segment ``i - 1`` (segment 0 of the given parent, the
 hub): segment 0 sits at ``r_HB_B`` rotated by ``[HB]^T``, every further segment at local

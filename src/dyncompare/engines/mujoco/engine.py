@@ -1,6 +1,6 @@
 """The MuJoCo engines: a slide-joint point mass and the hub/wheels/panels multibody.
 
-Both integrate ``y = [qpos, qvel]`` with the shared RK4 (physics.md sections 7-8); the
+Both integrate ``y = [qpos, qvel]`` with the shared RK4 (:doc:`equations </book/equations>`); the
 derivative is :mod:`.kernels` (a Python reference through the ``mujoco`` bindings, or a
 numba kernel calling MuJoCo's C API). The free-joint quaternion is four integrated
 components, so RK4 is fourth order on the attitude, and is divided by its norm after each

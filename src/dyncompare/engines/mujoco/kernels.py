@@ -1,6 +1,6 @@
 """One MuJoCo derivative evaluation, twice: a plain Python reference and a numba kernel.
 
-Both implement physics.md sections 7.3-7.5 in the same order and with the same
+Both implement the :doc:`MuJoCo equations </book/equations>` in the same order and with the same
 floating-point operations, so they produce bit-identical derivatives:
 
 1. copy the stage state into ``mjData`` (``qpos``, ``qvel``), each free-joint quaternion

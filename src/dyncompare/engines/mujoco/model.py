@@ -1,8 +1,8 @@
 """MuJoCo models generated in code (``MjSpec``) from the one spacecraft description.
 
 Every number comes from the arguments (:class:`~dyncompare.spacecraft.Spacecraft` or the
-point-mass mass and inertia); nothing is retyped here. The models follow physics.md
-section 7.1: gravity off, contact and constraint disabled, no geoms, explicit inertials.
+point-mass mass and inertia); nothing is retyped here. The models follow the
+:ref:`MuJoCo model <equations-mujoco-model>`: gravity off, contact and constraint disabled, no geoms, explicit inertials.
 
 Names (kept predictable for the engine and the tests):
 
