@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..checks import vec3 as _vec3
-from .description import check_inertia, panel_dcm_SB
+from .description import _dcm, check_inertia, panel_dcm_SB
 
 
 def _finite(name: str, value, unit: str, lower: float | None = None, strict: bool = True) -> float:
@@ -47,15 +47,6 @@ def _n_segments(value) -> int:
     if int(value) < 1:
         raise ValueError(f"n_segments must be an integer >= 1, got {value!r}")
     return int(value)
-
-
-def _dcm(name: str, value) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
-    if a.shape != (3, 3) or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be a finite 3x3 matrix, got {value!r}")
-    if not np.allclose(a @ a.T, np.eye(3), atol=1e-12) or np.linalg.det(a) <= 0:
-        raise ValueError(f"{name} must be a proper rotation matrix (orthonormal, det +1), got {value!r}")
-    return a
 
 
 def _per_segment(name: str, value, n: int, unit: str) -> np.ndarray:
