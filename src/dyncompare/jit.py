@@ -19,7 +19,7 @@ except ImportError:  # pragma: no cover - exercised only without numba
 JIT_ENABLED: bool = _numba is not None and os.environ.get("DYNCOMPARE_DISABLE_JIT", "0") != "1"
 
 
-def jit(func: Callable[..., Any] | None = None, *, cache: bool = True, inline: str = "never"):
+def jit(func: Callable[..., Any] | None = None, *, cache: bool = True, inline: str = "never", nrt: bool = True):
     """Compile ``func`` with numba in nopython mode (cached on disk), or return it unchanged.
 
     Parameters
@@ -30,12 +30,22 @@ def jit(func: Callable[..., Any] | None = None, *, cache: bool = True, inline: s
         Cache the machine code across processes (``__pycache__``).
     inline : {"never", "always"}
         numba inlining policy for small helpers.
+    nrt : bool
+        Keep numba's reference-counted runtime. ``False`` for the allocation-free hot
+        kernels (right-hand sides, integrator loops): numba then emits no reference count
+        on the array views they take (``mats[M_A]``, ``y[o : o + n]``, a row of a table),
+        which otherwise cost an atomic increment and decrement each, several hundred per
+        evaluation (the compact BSM right-hand side: 806 ns with them, 143 ns without). A
+        kernel compiled so must not allocate (numba refuses to compile it if it does: "NRT
+        required but not enabled") nor return an array; the views it takes live only
+        while it runs, inside arrays its caller holds.
     """
 
     def wrap(f: Callable[..., Any]) -> Callable[..., Any]:
         if not JIT_ENABLED:
             f.py_func = f  # type: ignore[attr-defined]
             return f
-        return _numba.njit(cache=cache, inline=inline, error_model="numpy", fastmath=False)(f)
+        options = {} if nrt else {"_nrt": False}
+        return _numba.njit(cache=cache, inline=inline, error_model="numpy", fastmath=False, **options)(f)
 
     return wrap(func) if func is not None else wrap

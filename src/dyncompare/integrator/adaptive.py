@@ -82,7 +82,7 @@ class StepCounts:
     rejected: int
 
 
-@jit
+@jit(nrt=False)
 def squared_norm(x, lo, hi):
     """``sum(x[lo:hi] ** 2)`` in the order of Eigen 3.4's vectorized ``squaredNorm`` of a
     dynamic-size vector with packets of two doubles (SSE2): two packet accumulators
@@ -116,7 +116,7 @@ def squared_norm(x, lo, hi):
     return res
 
 
-@jit
+@jit(nrt=False)
 def max_relative_error(y_new, y_other, bounds, rel_tol, abs_tol, diff):
     """``max_g ||(y_new - y_other)_g|| / (||y_new_g|| rel_tol + abs_tol)``; nan if any
     group's ratio is nan.
@@ -155,7 +155,7 @@ def max_relative_error(y_new, y_other, bounds, rel_tol, abs_tol, diff):
     return worst
 
 
-@jit
+@jit(nrt=False)
 def next_step(h, err, inv_p, time_left):
     """Basilisk's step-size update after a trial step of ``h`` with error ratio ``err``."""
     if err == 0.0:
@@ -173,7 +173,7 @@ def next_step(h, err, inv_p, time_left):
     return h_new
 
 
-@jit(cache=False)
+@jit(cache=False, nrt=False)
 def _adaptive_loop(step, rhs, pre_step, post_step, s, p, t0, y, macro_h, k_start, k_stop, record_every, args,
                    rel_tol, abs_tol, bounds, h_min, records, n_rec, work, sol, diff, counts, fail):
     """Macro steps ``k_start .. k_stop - 1`` (macro step ``k`` starts at ``t0 + k macro_h``).

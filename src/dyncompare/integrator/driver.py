@@ -26,7 +26,7 @@ class PropagationError(RuntimeError):
     """A propagation produced a non-finite state (or could not find a step size)."""
 
 
-@jit
+@jit(nrt=False)
 def no_input(t, y, args):
     """The default ``pre_step``: latches nothing."""
     return None

@@ -18,7 +18,7 @@ __all__ = ["RK4", "ButcherTableau", "PropagationError", "rk4_step", "propagate_f
 _RK4 = specialised_step(RK4.a_array, RK4.c_array, RK4.weights(), "rk4", in_place=True)
 
 
-@jit(cache=False)
+@jit(cache=False, nrt=False)
 def rk4_step(rhs, post_step, t, y, h, args, work):
     """Advance ``y`` in place by one RK4 step of ``h`` seconds from time ``t``.
 

@@ -31,7 +31,7 @@ import numpy as np
 from ..jit import jit
 
 
-@jit(cache=False)
+@jit(cache=False, nrt=False)
 def rk_step(rhs, t, y, h, args, a, c, weights, work, out):
     """One explicit Runge-Kutta step of ``h`` from ``(t, y)``: stages and solutions.
 
@@ -159,7 +159,7 @@ def _compile(source: str, name: str):
     exec(compile(source, f"<dyncompare.integrator step {name}>", "exec"), namespace)  # noqa: S102 - our own text
     py = namespace[name]
     # exec'd code has no file for numba's disk cache: compiled once per process
-    return jit(py, cache=False)
+    return jit(py, cache=False, nrt=False)
 
 
 def specialised_step(a: np.ndarray, c: np.ndarray, weights: np.ndarray, name: str = "step", in_place: bool = False):

@@ -84,7 +84,7 @@ def _hinge_frame(p):
             p[C_DCM + 7], p[C_DCM + 8])
 
 
-@jit
+@jit(nrt=False)
 def chain_kinematics(p, theta, theta_dot, work):
     """Pass 1, root to tip: angles, hinge points, CoMs, ``r'`` and ``kappa`` into ``work``."""
     n = int(p[C_N])
@@ -135,7 +135,7 @@ def chain_kinematics(p, theta, theta_dot, work):
         hk2 += 2.0 * dpp * a2
 
 
-@jit
+@jit(nrt=False)
 def chain_mass_properties(p, work, mc, mc_prime, inertia, inertia_prime):
     """Add the chain's ``m r``, ``m r'``, inertia about B and its B-frame rate (after
     :func:`chain_kinematics`); returns the chain mass [kg]."""
@@ -168,7 +168,7 @@ def chain_mass_properties(p, work, mc, mc_prime, inertia, inertia_prime):
     return n * m
 
 
-@jit
+@jit(nrt=False)
 def chain_contributions(p, theta, theta_dot, omega, g_B, work, A, Bm, Cm, D, v_tr, v_rot):
     """Passes 2 and 3 (after :func:`chain_kinematics`): add the chain's blocks to the hub
     system ``A, Bm, Cm, D, v_tr, v_rot`` and leave the rows of ``A_th``, ``B_th``, ``c_th``
@@ -400,7 +400,7 @@ def _add_blocks(X, Y, qx0, qx1, qx2, qy0, qy1, qy2, qz0, qz1, qz2, x0, x1, x2, y
         Y[a, 2] += qa_y * y2 - (e0 * rh1 - e1 * rh0)
 
 
-@jit
+@jit(nrt=False)
 def chain_derivatives(p, theta_dot, work, rddot_B, omega_dot, theta_out, theta_dot_out):
     """Back-substitution: ``theta' = theta_dot``, ``theta_dot' = A_th rddot_B + B_th omega_dot + c_th``."""
     n = int(p[C_N])

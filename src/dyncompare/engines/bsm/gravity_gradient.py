@@ -113,6 +113,15 @@ def _body_term(mu, y, BN, cx, cy, cz, gCx, gCy, gCz, m_i, px, py, pz, v_rot):
 
 
 @jit(inline="always")
+def _central_row(inertia, i, m, cc, cx, cy, cz, ci, hx, hy, hz):
+    """Row ``i`` of ``[I_C] h`` with ``[I_C] = [I_B] - m (|c|^2 I - c c^T)`` (``ci = c[i]``)."""
+    i0 = inertia[i, 0] - m * ((cc if i == 0 else 0.0) - ci * cx)
+    i1 = inertia[i, 1] - m * ((cc if i == 1 else 0.0) - ci * cy)
+    i2 = inertia[i, 2] - m * ((cc if i == 2 else 0.0) - ci * cz)
+    return 0.0 + i0 * hx + i1 * hy + i2 * hz
+
+
+@jit(inline="always")
 def add_torque(mode, y, hub, panels, n_w, chains, chain_work, BN, c, inertia, m, v_rot):
     """Add the gravity-gradient torque of ``mode`` (1: bodies, 2: system inertia) to ``v_rot``.
 
@@ -157,17 +166,10 @@ def add_torque(mode, y, hub, panels, n_w, chains, chain_work, BN, c, inertia, m,
     hy = BN[1, 0] * ux + BN[1, 1] * uy + BN[1, 2] * uz
     hz = BN[2, 0] * ux + BN[2, 1] * uy + BN[2, 2] * uz
     cc = cx * cx + cy * cy + cz * cz
-    h = (hx, hy, hz)
-    cv = (cx, cy, cz)
     k3 = 3.0 * mu / r / r / r
-    Ih = [0.0, 0.0, 0.0]
-    for i in range(3):
-        acc = 0.0
-        for j in range(3):
-            # [I_C] = [I_B] - m (|c|^2 I - c c^T)
-            iij = inertia[i, j] - m * ((cc if i == j else 0.0) - cv[i] * cv[j])
-            acc += iij * h[j]
-        Ih[i] = k3 * acc
-    v_rot[0] += hy * Ih[2] - hz * Ih[1]
-    v_rot[1] += hz * Ih[0] - hx * Ih[2]
-    v_rot[2] += hx * Ih[1] - hy * Ih[0]
+    ih0 = k3 * _central_row(inertia, 0, m, cc, cx, cy, cz, cx, hx, hy, hz)
+    ih1 = k3 * _central_row(inertia, 1, m, cc, cx, cy, cz, cy, hx, hy, hz)
+    ih2 = k3 * _central_row(inertia, 2, m, cc, cx, cy, cz, cz, hx, hy, hz)
+    v_rot[0] += hy * ih2 - hz * ih1
+    v_rot[1] += hz * ih0 - hx * ih2
+    v_rot[2] += hx * ih1 - hy * ih0

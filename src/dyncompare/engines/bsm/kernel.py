@@ -547,7 +547,7 @@ def _back_substitution(y, wheels, panels, pan, inp, chains, chain_work, rddot, w
         ck.chain_derivatives(p, y[o + n : o + 2 * n], chain_work[k], rddot, wdot, ydot[o : o + n], ydot[o + n : o + 2 * n])
 
 
-@jit
+@jit(nrt=False)
 def rhs(t, y, args, ydot):
     """BSM derivative evaluation (:doc:`equations </book/equations>`), compiled."""
     model, ws = args
@@ -590,7 +590,7 @@ def rhs(t, y, args, ydot):
     _back_substitution(y, wheels, panels, pan, inp, chains, chain_work, rddot, wdot, ydot)
 
 
-@jit
+@jit(nrt=False)
 def pre_step(t, y, args):
     """Latch the inputs held over the step starting at ``t`` [s] (a switch time within half a
     nanosecond of ``t`` counts as reached: Basilisk's clock is integer nanoseconds)."""
@@ -602,7 +602,7 @@ def pre_step(t, y, args):
         inp[i] = in_v[k, i]
 
 
-@jit
+@jit(nrt=False)
 def system_com_states(states, args, r_out, v_out):
     """System CoM position [m] and velocity [m/s] in N of recorded states (one row each):
     ``r_BN_N + [NB] c`` and ``v_BN_N + [NB] (c' + omega x c)``, ``c``, ``c'`` of
@@ -632,7 +632,7 @@ def system_com_states(states, args, r_out, v_out):
             v_out[k, i] = y[Y_V + i] + tmp[i]
 
 
-@jit
+@jit(nrt=False)
 def post_step(y, args):
     """MRP shadow switch (``|sigma| > 1``, strict) after a completed step; returns 1 if switched."""
     q = y[Y_SIGMA] * y[Y_SIGMA] + y[Y_SIGMA + 1] * y[Y_SIGMA + 1] + y[Y_SIGMA + 2] * y[Y_SIGMA + 2]
@@ -644,7 +644,7 @@ def post_step(y, args):
     return 0
 
 
-@jit
+@jit(nrt=False)
 def rhs_translational(t, y, args, ydot):
     """Translation-only hub with point-mass gravity at B."""
     hub = args.model.hub
@@ -657,7 +657,7 @@ def rhs_translational(t, y, args, ydot):
     ydot[Y_V + 2] = gz
 
 
-@jit
+@jit(nrt=False)
 def post_step_translational(y, args):
     """Nothing to switch in translation-only mode."""
     return 0

@@ -234,7 +234,7 @@ def workspace(model: mujoco.MjModel, layout: KernelLayout, compiled: bool) -> Wo
 # compiled path
 
 
-@jit
+@jit(nrt=False)
 def compiled_rhs(t, y, args, ydot):
     """``dy/dt`` at ``(t, y)`` through MuJoCo's C API (see the module docstring)."""
     qpos, qvel, qacc, xipos, xmat, xfrc, ctrl = args.qpos, args.qvel, args.qacc, args.xipos, args.xmat, args.xfrc, args.ctrl
@@ -395,7 +395,7 @@ def _com_frame(y, o, body_mass, xfrc, ydot):
     ydot[o + FRAME_V + 2] = az
 
 
-@jit
+@jit(nrt=False)
 def compiled_pre_step(t, y, args):
     """Latch the inputs held over the step starting at ``t`` [s] into ``inp`` and the wheel
     motor controls (a switch within half a nanosecond of ``t`` counts as reached)."""
@@ -409,7 +409,7 @@ def compiled_pre_step(t, y, args):
         ctrl_value[wheel_act[i]] = inp[i]
 
 
-@jit
+@jit(nrt=False)
 def compiled_post_step(y, args):
     """Divide each free-joint quaternion of the completed state by its norm; returns 0."""
     quat_qpos = args.quat_qpos
