@@ -168,8 +168,19 @@ def specialised_step(a: np.ndarray, c: np.ndarray, weights: np.ndarray, name: st
     Returns a function ``step(rhs, t, y, h, args, work, out)``, a numba dispatcher when
     numba is enabled (``.py_func`` is the generated Python).
     """
+    a = np.ascontiguousarray(a, dtype=float)
+    c = np.ascontiguousarray(c, dtype=float)
+    weights = np.ascontiguousarray(weights, dtype=float)
+    return _specialised(a.tobytes(), a.shape, c.tobytes(), weights.tobytes(), weights.shape, name, in_place)
+
+
+@lru_cache(maxsize=None)
+def _specialised(a: bytes, a_shape: tuple, c: bytes, weights: bytes, w_shape: tuple, name: str, in_place: bool):
+    """:func:`specialised_step` keyed by the coefficients' bytes: the source is generated once
+    per tableau and process, not at every propagation (0.1 ms, the cost of a short run)."""
     ident = "".join(ch if ch.isalnum() else "_" for ch in name) or "step"
-    return _compile(step_source(a, c, weights, ident, in_place), ident)
+    arrays = (np.frombuffer(a).reshape(a_shape), np.frombuffer(c), np.frombuffer(weights).reshape(w_shape))
+    return _compile(step_source(*arrays, ident, in_place), ident)
 
 
 def step_functions(tableau, weights: np.ndarray, compiled: bool, in_place: bool = False):
