@@ -391,3 +391,44 @@ def test_fourth_order_convergence():
     for block in (slice(None), slice(3, 7), slice(nq, None)):
         order = math.log2(errors[0.1][block].max() / errors[0.05][block].max())
         assert 3.6 <= order <= 4.4, (block, order)  # observed 4.0-4.1 at these steps
+
+
+# --------------------------------------------------------------------------------------
+# the shortened smooth-dynamics pipeline
+
+
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=needs_jit)])
+@pytest.mark.parametrize("panels", [True, False])
+def test_shortened_pipeline_equals_mj_forward(compiled, panels):
+    """The kernels' stages (kinematics, CoM frames, mass matrix, transmission, velocities,
+    passive and bias forces, actuation, acceleration) give the accelerations of MuJoCo's full
+    ``mj_forward`` with the same loads, bit for bit, at a generic state with wheel motors on."""
+    engine = orbit_engine(make_spacecraft(panels=panels))
+    rhs, _, args = engine.kernels(compiled)
+    rng = np.random.default_rng(7)
+    y = engine.initial_state()
+    m = engine.model
+    y[m.nq:] += 0.05 * rng.standard_normal(m.nv)  # rates, wheel speeds, hinge rates
+    ydot = np.empty_like(y)
+    rhs(0.0, y, args, ydot)
+    data = args._data if compiled else args.data
+    full = mujoco.MjData(m)
+    full.qpos[:] = data.qpos
+    full.qvel[:] = data.qvel
+    full.ctrl[:] = data.ctrl
+    full.xfrc_applied[:] = data.xfrc_applied
+    full.qfrc_applied[:] = data.qfrc_applied
+    mujoco.mj_forward(m, full)
+    assert m.nu > 0 and np.any(full.qfrc_actuator != 0.0)  # the actuation path is exercised
+    assert_array_equal(ydot[m.nq:], full.qacc)
+
+
+def test_shortened_pipeline_refuses_models_it_would_get_wrong():
+    from dyncompare.engines.mujoco.kernels import check_smooth_only  # noqa: PLC0415
+
+    engine = orbit_engine()
+    check_smooth_only(engine.model)  # the generated model is accepted
+    spec = mujoco.MjSpec.from_string(
+        "<mujoco><worldbody><body><freejoint/><geom size='1'/></body></worldbody></mujoco>")
+    with pytest.raises(ValueError, match="constraints enabled.*contacts enabled"):
+        check_smooth_only(spec.compile())

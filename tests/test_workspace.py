@@ -75,7 +75,7 @@ def test_every_kernels_call_has_its_own_workspace():
     _, _, a = mj.kernels(True)
     _, _, b = mj.kernels(True)
     assert a.d_addr != b.d_addr and a.m_addr == b.m_addr
-    for name in ("qpos", "qvel", "qacc", "xfrc", "ctrl", "inp", "ctrl_value"):
+    for name in ("qpos", "qvel", "qacc_smooth", "qfrc_bias", "xfrc", "ctrl", "inp", "ctrl_value"):
         assert not np.shares_memory(getattr(a, name), getattr(b, name)), name
     assert not np.shares_memory(a.inp, mj.layout.inp)
 
@@ -122,4 +122,4 @@ def test_named_slots_are_distinct_and_in_range():
     for slots, size in ((hub, bk.HUB_SIZE), (panel, bk.PANEL_SIZE), (mats, bk.N_MATS), (vecs, bk.N_VECS),
                         (chain, ck.CHAIN_SIZE), (flags, mk.N_FLAGS)):
         assert len(set(slots)) == len(slots) and max(slots) < size
-    assert mk.CompiledArgs._fields[:2] == ("m_addr", "d_addr") and len(mk.CompiledArgs._fields) == 26
+    assert mk.CompiledArgs._fields[:2] == ("m_addr", "d_addr") and len(mk.CompiledArgs._fields) == 27

@@ -65,8 +65,10 @@ def data_address(data: mujoco.MjData) -> int:
 
 AVAILABLE = False
 
-#: the C functions the compiled kernels call
-C_FUNCTIONS = ("mj_fwdPosition", "mj_fwdVelocity", "mj_fwdActuation", "mj_fwdAcceleration", "mj_fwdConstraint")
+#: the C functions the compiled kernels call: the parts of MuJoCo's smooth forward dynamics
+#: that our models use (see :mod:`.kernels` for what is skipped and why that is exact)
+C_FUNCTIONS = ("mj_kinematics", "mj_comPos", "mj_makeM", "mj_factorM", "mj_transmission", "mj_comVel",
+               "mj_passive", "mj_rne", "mj_fwdActuation", "mj_fwdAcceleration")
 
 
 def _register_symbols() -> None:
@@ -90,14 +92,25 @@ if _llvm is not None:
         return _types.voidptr(address), codegen
 
     _stage = _types.void(_types.voidptr, _types.voidptr)
-    #: kinematics, CoM frames, inertia, mass matrix and its factorization, transmission
-    mj_fwdPosition = _types.ExternalFunction("mj_fwdPosition", _stage)
-    #: CoM velocities, passive (spring-damper) forces, bias (Coriolis/centrifugal) forces
-    mj_fwdVelocity = _types.ExternalFunction("mj_fwdVelocity", _stage)
+    #: body frames (``xpos``, ``xmat``, ``xipos``, ``ximat``) from ``qpos``
+    mj_kinematics = _types.ExternalFunction("mj_kinematics", _stage)
+    #: CoM-based frames and motion subspaces (``subtree_com``, ``cinert``, ``cdof``)
+    mj_comPos = _types.ExternalFunction("mj_comPos", _stage)
+    #: joint-space inertia ``qM`` (composite rigid bodies)
+    mj_makeM = _types.ExternalFunction("mj_makeM", _stage)
+    #: its L^T D L factorization
+    mj_factorM = _types.ExternalFunction("mj_factorM", _stage)
+    #: actuator lengths and moments (models with actuators)
+    mj_transmission = _types.ExternalFunction("mj_transmission", _stage)
+    #: CoM-based velocities ``cvel``, ``cdof_dot``
+    mj_comVel = _types.ExternalFunction("mj_comVel", _stage)
+    #: passive (joint spring-damper) forces ``qfrc_passive``
+    mj_passive = _types.ExternalFunction("mj_passive", _stage)
+    #: recursive Newton-Euler: with ``flg_acc = 0`` the bias (Coriolis/centrifugal) forces into ``result``
+    mj_rne = _types.ExternalFunction("mj_rne", _types.void(_types.voidptr, _types.voidptr, _types.intc,
+                                                            _types.voidptr))
     #: actuator forces from ``ctrl``
     mj_fwdActuation = _types.ExternalFunction("mj_fwdActuation", _stage)
     #: ``qacc_smooth`` from passive - bias + actuator + applied (incl. ``xfrc_applied``) forces
     mj_fwdAcceleration = _types.ExternalFunction("mj_fwdAcceleration", _stage)
-    #: constraint solve; with constraints disabled it copies ``qacc_smooth`` into ``qacc``
-    mj_fwdConstraint = _types.ExternalFunction("mj_fwdConstraint", _stage)
     AVAILABLE = True

@@ -6,7 +6,8 @@ floating-point operations, so they produce bit-identical derivatives:
 1. copy the stage state into ``mjData`` (``qpos``, ``qvel``), each free-joint quaternion
    divided by its norm (a copy: the k-vectors are evaluated at unit quaternions, as
    MJScene's high-order attitude mode does by renormalizing every stage state);
-2. ``mj_fwdPosition`` (kinematics, CoM frames, mass matrix and its factorization);
+2. the position stage: ``mj_kinematics``, ``mj_comPos``, ``mj_makeM``, ``mj_factorM``
+   (and ``mj_transmission`` when the model has actuators);
 3. per-body point-mass gravity at every body CoM (``xipos``) of a body with mass > 0,
    ``xfrc_applied[i, 0:3] = m_i g(xipos_i)`` (world frame, at the CoM, no torque); the
    hub's constant body-frame torque rotated to world into ``xfrc_applied[hub, 3:6]``;
@@ -16,11 +17,21 @@ floating-point operations, so they produce bit-identical derivatives:
    non-rotating frame translating with the system CoM, whose origin ``r_O``, ``v_O`` are
    six more states after ``qvel`` (gravity at ``r_O + xipos_i``, then every body's force
    less ``m_i a_C``, ``a_C`` = total applied force / total mass, and ``r_O'' = a_C``);
-4. ``mj_fwdVelocity``, ``mj_fwdActuation`` (skipped when the model has no actuators: it
-   would only zero ``qfrc_actuator``), ``mj_fwdAcceleration``, ``mj_fwdConstraint``
-   (with constraints disabled the last copies ``qacc_smooth`` into ``qacc``);
+4. the velocity stage: ``mj_comVel``, ``mj_passive``, ``mj_rne`` (bias forces into
+   ``qfrc_bias``); ``mj_fwdActuation`` (skipped when the model has no actuators: it would
+   only zero ``qfrc_actuator``); ``mj_fwdAcceleration`` (``qacc_smooth``);
 5. ``qpos' = qvel`` for Euclidean entries, ``q' = q (x) (0, omega_B) / 2`` for each
-   quaternion, ``qvel' = qacc``.
+   quaternion, ``qvel' = qacc_smooth``.
+
+Steps 2 and 4 are MuJoCo's ``mj_fwdPosition``, ``mj_fwdVelocity`` and ``mj_fwdConstraint``
+without the parts our models have nothing for: cameras and lights, flexes, tendons,
+collision and the constraint pipeline (contacts and constraints are disabled, so
+``mj_fwdConstraint`` would only copy ``qacc_smooth`` into ``qacc``). The arrays the
+derivative reads are computed by the same functions from the same inputs, so the
+accelerations are bit-identical to the full stages' (a test compares them), at about half
+the cost on the small models of the series (1.35 against 2.46 us per evaluation for one
+flexible panel). :func:`check_smooth_only` refuses a model that has any of the skipped
+parts.
 
 The state is ``y = [qpos (nq), qvel (nv)]`` (``+ [r_O (3), v_O (3)]`` in the ``com_relative``
 frame). The kernels see the model through index
@@ -68,6 +79,32 @@ XFRC_TORQUE = 3  # torque, world axes (3)
 # com_relative frame states after qvel ---------------------------------------------------
 FRAME_R = 0  # r_O (3)
 FRAME_V = 3  # v_O (3)
+
+
+def check_smooth_only(model: mujoco.MjModel) -> None:
+    """Refuse a model the kernels' shortened pipeline (module docstring) would get wrong.
+
+    Raises
+    ------
+    ValueError
+        If the model has tendons, flexes or equality constraints, or contacts or
+        constraints enabled.
+    """
+    found = []
+    if model.ntendon:
+        found.append(f"{model.ntendon} tendon(s)")
+    if getattr(model, "nflex", 0):
+        found.append(f"{model.nflex} flex(es)")
+    if model.neq:
+        found.append(f"{model.neq} equality constraint(s)")
+    off = int(model.opt.disableflags)
+    if not off & int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT):
+        found.append("constraints enabled")
+    if not off & int(mujoco.mjtDisableBit.mjDSBL_CONTACT):
+        found.append("contacts enabled")
+    if found:
+        raise ValueError("model is invalid for the smooth-dynamics kernels: it has " + ", ".join(found)
+                         + "; expected no tendons, flexes or equality constraints, contacts and constraints disabled")
 
 
 @dataclass(frozen=True)
@@ -128,7 +165,8 @@ class _CompiledFields(NamedTuple):
     d_addr: int  # mjData* as an integer
     qpos: np.ndarray
     qvel: np.ndarray
-    qacc: np.ndarray
+    qacc_smooth: np.ndarray
+    qfrc_bias: np.ndarray
     xipos: np.ndarray
     xmat: np.ndarray
     xfrc: np.ndarray  # xfrc_applied
@@ -163,6 +201,7 @@ def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayo
     """The arguments of the compiled kernels on ``data`` with the input latch ``inp``,
     ``ctrl_value`` (default: copies of the layout's t = 0 values). The result keeps ``data``
     alive."""
+    check_smooth_only(model)
     inp = layout.inp.copy() if inp is None else inp
     ctrl_value = np.array(layout.ctrl_value, dtype=np.float64) if ctrl_value is None else ctrl_value
     args = CompiledArgs(
@@ -170,7 +209,8 @@ def compiled_args(model: mujoco.MjModel, data: mujoco.MjData, layout: KernelLayo
         capi.data_address(data),
         data.qpos,
         data.qvel,
-        data.qacc,
+        data.qacc_smooth,
+        data.qfrc_bias,
         data.xipos,
         data.xmat,
         data.xfrc_applied,
@@ -237,7 +277,8 @@ def workspace(model: mujoco.MjModel, layout: KernelLayout, compiled: bool) -> Wo
 @jit(nrt=False)
 def compiled_rhs(t, y, args, ydot):
     """``dy/dt`` at ``(t, y)`` through MuJoCo's C API (see the module docstring)."""
-    qpos, qvel, qacc, xipos, xmat, xfrc, ctrl = args.qpos, args.qvel, args.qacc, args.xipos, args.xmat, args.xfrc, args.ctrl
+    qpos, qvel, qacc, xipos, xmat, xfrc, ctrl = (args.qpos, args.qvel, args.qacc_smooth, args.xipos, args.xmat, args.xfrc,
+                                                 args.ctrl)
     body_mass, mu, ctrl_value, torque_body, inp = args.body_mass, args.mu, args.ctrl_value, args.torque_body, args.inp
     quat_qpos, quat_dof, lin_qpos, lin_dof = args.quat_qpos, args.quat_dof, args.lin_qpos, args.lin_dof
     xpos, qfrc_applied, hub_body, wheel_act, hinge_dof = args.xpos, args.qfrc_applied, args.hub_body, args.wheel_act, args.hinge_dof
@@ -256,7 +297,12 @@ def compiled_rhs(t, y, args, ydot):
         n = math.sqrt(y[a] * y[a] + y[a + 1] * y[a + 1] + y[a + 2] * y[a + 2] + y[a + 3] * y[a + 3])
         for j in range(4):
             qpos[a + j] = y[a + j] / n
-    capi.mj_fwdPosition(m, d)
+    capi.mj_kinematics(m, d)
+    capi.mj_comPos(m, d)
+    capi.mj_makeM(m, d)
+    capi.mj_factorM(m, d)
+    if ctrl.shape[0] > 0:
+        capi.mj_transmission(m, d)
     for i in range(xfrc.shape[0]):
         for j in range(6):
             xfrc[i, j] = 0.0
@@ -290,11 +336,12 @@ def compiled_rhs(t, y, args, ydot):
         _com_frame(y, nq + nv, body_mass, xfrc, ydot)
     for i in range(ctrl.shape[0]):
         ctrl[i] = ctrl_value[i]
-    capi.mj_fwdVelocity(m, d)
+    capi.mj_comVel(m, d)
+    capi.mj_passive(m, d)
+    capi.mj_rne(m, d, 0, capi.as_voidptr(args.qfrc_bias.ctypes.data))
     if ctrl.shape[0] > 0:  # no actuators: qfrc_actuator stays zero
         capi.mj_fwdActuation(m, d)
     capi.mj_fwdAcceleration(m, d)
-    capi.mj_fwdConstraint(m, d)
     for k in range(lin_qpos.shape[0]):
         ydot[lin_qpos[k]] = y[nq + lin_dof[k]]
     for k in range(quat_qpos.shape[0]):
@@ -438,6 +485,7 @@ class ReferenceArgs:
     ctrl_value: np.ndarray | None = None
 
     def __post_init__(self):
+        check_smooth_only(self.model)
         if self.inp is None:
             self.inp = self.layout.inp.copy()
         if self.ctrl_value is None:
@@ -461,7 +509,12 @@ def reference_rhs(t: float, y: np.ndarray, args: ReferenceArgs, ydot: np.ndarray
     d.qvel[:] = y[nq : nq + nv]
     for a in lay.quat_qpos:
         d.qpos[a : a + 4] = _unit_quaternion(y[a : a + 4])
-    mujoco.mj_fwdPosition(m, d)
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    mujoco.mj_makeM(m, d)
+    mujoco.mj_factorM(m, d)
+    if m.nu > 0:
+        mujoco.mj_transmission(m, d)
     d.xfrc_applied[:] = 0.0
     uniform, com_relative = lay.flags[F_GRAVITY_UNIFORM] != 0.0, lay.flags[F_COM_RELATIVE] != 0.0
     if lay.mu != 0.0 and not (uniform or com_relative):
@@ -486,11 +539,12 @@ def reference_rhs(t: float, y: np.ndarray, args: ReferenceArgs, ydot: np.ndarray
     if com_relative:
         _com_frame.py_func(y, nq + nv, m.body_mass, d.xfrc_applied, ydot)
     d.ctrl[:] = args.ctrl_value
-    mujoco.mj_fwdVelocity(m, d)
+    mujoco.mj_comVel(m, d)
+    mujoco.mj_passive(m, d)
+    mujoco.mj_rne(m, d, 0, d.qfrc_bias)
     if m.nu > 0:  # no actuators: qfrc_actuator stays zero
         mujoco.mj_fwdActuation(m, d)
     mujoco.mj_fwdAcceleration(m, d)
-    mujoco.mj_fwdConstraint(m, d)
     ydot[lay.lin_qpos] = y[nq + lay.lin_dof]
     for a, b in zip(lay.quat_qpos, lay.quat_dof):
         qw, qx, qy, qz = (float(v) for v in d.qpos[a : a + 4])
@@ -499,7 +553,7 @@ def reference_rhs(t: float, y: np.ndarray, args: ReferenceArgs, ydot: np.ndarray
         ydot[a + 1] = 0.5 * (qw * wx + qy * wz - qz * wy)
         ydot[a + 2] = 0.5 * (qw * wy - qx * wz + qz * wx)
         ydot[a + 3] = 0.5 * (qw * wz + qx * wy - qy * wx)
-    ydot[nq : nq + nv] = d.qacc
+    ydot[nq : nq + nv] = d.qacc_smooth
 
 
 def reference_pre_step(t: float, y: np.ndarray, args: ReferenceArgs) -> None:
