@@ -7,6 +7,7 @@ are round-off dominated (and so only reproducible as a band) is noted per test.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import math
 import sys
@@ -431,6 +432,10 @@ def test_argument_checks():
         B.build_mjscene(case, TimeGrid(0.1, 1, -1))
     with pytest.raises(ValueError, match="mu"):
         _on(case, -1.0, R0, V0, OMEGA0, 0.1, 1, 1)
+    uniform = dataclasses.replace(case, options=case.options.replace(mujoco_gravity="uniform"))
+    for build in (B.build_spacecraft, B.build_mjscene):
+        with pytest.raises(ValueError, match="options.*mujoco_gravity=uniform"):
+            build(uniform)
     run = B.build_mjscene_point_mass(_point_mass_case(10.0, 1, 1))
     run.execute()
     with pytest.raises(RuntimeError):

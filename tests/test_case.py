@@ -489,3 +489,16 @@ def test_a_switch_off_the_step_grid_takes_effect_at_the_next_step_start():
         assert not np.array_equal(off[e].wheel_speeds, before[e].wheel_speeds), e
         # at 5.1 s the wheels have had U1 for 51 steps
         np.testing.assert_allclose(off[e].wheel_speeds[51], U1 / JS * 5.1, rtol=1e-12)
+
+
+@pytest.mark.parametrize("frame", ["inertial", "com_relative"])
+def test_state_size_is_the_engines_state_length(frame):
+    """The cost estimate's state size is what the engines integrate (wheels, panels, the
+    ``com_relative`` frame's six extra states)."""
+    from dyncompare.runner import build_engine  # noqa: PLC0415
+    from dyncompare.scenarios import compare_orbit_multibody as mb  # noqa: PLC0415
+
+    for case in mb.cases(mb.validate_parameters()).values():
+        case = case.replace(options=case.options.replace(mujoco_frame=frame))
+        for engine in ("bsm", "mujoco"):
+            assert case.state_size[engine] == build_engine(case, engine).initial_state().size, (case.name, engine)

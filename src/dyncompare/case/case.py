@@ -189,13 +189,15 @@ class Case:
 
     @property
     def state_size(self) -> dict[str, int]:
-        """Integrated state components per engine."""
+        """Integrated state components per engine (MuJoCo's ``com_relative`` frame adds the
+        frame origin's position and velocity, 6 more)."""
         sc = self.spacecraft
         if self.translational_only:
             return {"bsm": 6, "mujoco": 6}
         n_w, n_p = len(sc.wheels), len(sc.panels)
         n_s = sum(c.n_segments for c in sc.chains)  # chain joints: theta and theta_dot each
-        return {"bsm": 12 + n_w + 2 * n_p + 2 * n_s, "mujoco": 7 + 6 + 2 * (n_w + n_p + n_s)}
+        frame = 6 if self.options.mujoco_frame == "com_relative" else 0
+        return {"bsm": 12 + n_w + 2 * n_p + 2 * n_s, "mujoco": 7 + 6 + 2 * (n_w + n_p + n_s) + frame}
 
     def describe(self) -> str:
         """One line: parts, gravity, grid."""

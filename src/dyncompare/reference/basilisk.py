@@ -201,6 +201,12 @@ def _grid(dt: float, n_steps: int, record_every: int) -> _Grid:
 
 
 def _case_grid(case: Case, grid: TimeGrid | None) -> _Grid:
+    """The grid of a Basilisk build of ``case`` (``grid`` or the case's), in nanoseconds.
+    Every builder starts here, so a case whose engine options are not the defaults is
+    refused here: Basilisk's engines have no such switches."""
+    if not case.options.is_default:
+        raise ValueError(f"options = ({case.options.describe()}) is invalid for Basilisk's engines: they model only "
+                         "the defaults (mujoco_gravity=per_body, mujoco_frame=inertial, bsm_gravity_gradient=none)")
     g = case.grid if grid is None else grid
     return _grid(g.dt, g.n_steps, g.record_every)
 

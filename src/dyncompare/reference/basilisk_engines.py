@@ -29,6 +29,9 @@ class BasiliskEngine:
     ----------
     kind : {"basilisk_bsm", "basilisk_nhinged", "basilisk_ndof", "basilisk_mjscene"}
     case : Case
+        Its :class:`~dyncompare.case.EngineOptions` must be the defaults: they change how our
+        engines model gravity and frames, and Basilisk's engines have no such switches (a
+        case with other options is refused, not silently run as the default).
     """
 
     def __init__(self, kind: str, case: Case):
