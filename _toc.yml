@@ -11,6 +11,8 @@ chapters:
   - file: book/generated/validationBasilisk
   - file: book/generated/sweepOrbitDt
   - file: book/generated/benchmarkScaling
+  - file: book/generated/scenarioCompareParetoRwPanels
+  - file: book/generated/scenarioCompareParetoFlexPanels
   - file: book/overview
   - file: book/conventions
   - file: book/equations

@@ -75,6 +75,10 @@ STUDIES: dict[str, ScenarioInfo] = {
         ScenarioInfo("validationBasilisk", "dyncompare.reference.validation", "Validation against Basilisk"),
         ScenarioInfo("sweepOrbitDt", "dyncompare.studies.sweep_dt", "Work-precision: error against step and cost"),
         ScenarioInfo("benchmarkScaling", "dyncompare.studies.scaling", "Cost per step against the number of panels"),
+        ScenarioInfo("scenarioCompareParetoRwPanels", "dyncompare.studies.pareto_rw_panels",
+                     "Work-precision of the integrator family: wheels and panels"),
+        ScenarioInfo("scenarioCompareParetoFlexPanels", "dyncompare.studies.pareto_flex_panels",
+                     "Work-precision near the stability limit: flexible arrays"),
     )
 }
 
