@@ -10,8 +10,9 @@ step and a tolerance) over one horizon ``tf``; per configuration and engine it m
   ``|r_BN_N - r_BN_N,ref|`` [m] against the **same engine's** reference (rkf78 at the
   macro step, ``reference_tol``);
 - the wall time of the propagation (runtime protocol: one warm-up of one macro step, which
-  compiles, then the median of ``timing_trials`` runs with recorders off; building the
-  engine is excluded), the right-hand-side evaluations, accepted and rejected steps;
+  compiles, then the median of up to ``timing_trials`` runs with recorders off, fewer for a
+  configuration once ``timing_budget_s`` of propagation is measured; building the engine
+  is excluded), the right-hand-side evaluations, accepted and rejected steps;
 - whether it diverged (a non-finite state, a :class:`~dyncompare.integrator.PropagationError`
   or any raised error) or was refused by the case's own RK4 stability check ("refused:
   beyond the stability limit"); neither is ever plotted as a result.
@@ -254,16 +255,16 @@ def sweep_parameters(*, tf: float, euler_dts: list, rk2_dts: list, rk4_dts: list
         Param("rk4_dts", rk4_dts, "s", "RK4 steps (empty: none)", kind="list", low=0.0, low_open=True),
         Param("adaptive_dt", adaptive_dt, "s", "macro step (task period) of the adaptive pairs and the reference",
               low=0.0, low_open=True),
-        Param("rkf45_tols", rkf45_tols, "-", "RKF45 tolerances rel_tol = abs_tol (empty: none)", kind="list",
+        Param("rkf45_tols", rkf45_tols, "-", "RKF45 tolerances, each used as rel_tol and abs_tol (empty: none)", kind="list",
               low=0.0, low_open=True),
-        Param("rkf78_tols", rkf78_tols, "-", "RKF78 tolerances rel_tol = abs_tol (empty: none)", kind="list",
+        Param("rkf78_tols", rkf78_tols, "-", "RKF78 tolerances, each used as rel_tol and abs_tol (empty: none)", kind="list",
               low=0.0, low_open=True),
         Param("reference_tol", 1.0e-13, "-", "tolerance of each engine's reference (rkf78 at adaptive_dt)",
               low=0.0, low_open=True),
         Param("floor_tol", 1.0e-12, "-", "tolerance of the floor run (rkf78 at adaptive_dt) against the reference",
               low=0.0, low_open=True),
         Param("adaptive_variants", True, kind="bool",
-              doc="also run the adaptive sweeps with extrapolate=True and with error_norm='components'"),
+              doc="also run the adaptive sweeps with local extrapolation and with one error norm per component"),
     ]
 
 
@@ -525,7 +526,7 @@ def assign_workers(specs: list[dict[str, Any]], workers: list[str]) -> list[str]
 def _run_in_process(specs) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     start = time.perf_counter()
     results = [run_task(s) for s in specs]
-    return results, {"sweep_wall_s": time.perf_counter() - start, "startup_s": 0.0, "workers": 0,
+    return results, {"sweep_wall_s": time.perf_counter() - start, "startup_s": 0.0, "teardown_s": 0.0, "workers": 0,
                      "mode": "in_process"}
 
 
@@ -562,11 +563,12 @@ def _run_dask(specs, n_workers: int, scheduler: str | None, name: str) -> tuple[
         results = [res for _, res in as_completed(futures, with_results=True)]
         wall = time.perf_counter() - t0
     finally:
+        t_close = time.perf_counter()
         client.close()
         if cluster is not None:
             cluster.close()
-    return results, {"sweep_wall_s": wall, "startup_s": startup, "workers": len(addresses),
-                     "mode": "local_cluster" if scheduler is None else "scheduler"}
+    return results, {"sweep_wall_s": wall, "startup_s": startup, "teardown_s": time.perf_counter() - t_close,
+                     "workers": len(addresses), "mode": "local_cluster" if scheduler is None else "scheduler"}
 
 
 def execute(study: Study, p: dict[str, Any], n_workers: int | None = None,
@@ -783,6 +785,9 @@ def summarize(study: Study, p: dict[str, Any], results: list[dict[str, Any]], in
     order = {c.key: i for i, c in enumerate(configurations(p) + [floor_config(p)])}
     rows.sort(key=lambda r: (ENGINES.index(r["engine"]), order.get(r["key"], len(order))))
     floor_key = floor_config(p).key
+    for r in rows:
+        if r["key"] == floor_key and r["attitude_error_rad"] is None:
+            raise RuntimeError(f"{study.name}: the {r['engine']} floor run ({floor_key}) did not run: {r['message']}")
     floors = {r["engine"]: r["attitude_error_rad"] for r in rows if r["key"] == floor_key}
     pos_floors = {r["engine"]: r["position_error_m"] for r in rows if r["key"] == floor_key}
     sweep_rows = [r for r in rows if not (r["key"] == floor_key and r["key"] not in {c.key for c in configurations(p)})]
@@ -966,7 +971,8 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
         "runs_s": info["runs_s"], "runs_critical_worker_s": critical["runs_s"], "sweep_runs_s": info["sweep_runs_s"],
         "parts_s": {"validate": t0 - start, "cluster_startup": info["startup_s"],
                     "sweep_beyond_ideal": info["sweep_wall_s"] - info["ideal_wall_s"],
-                    "execute_other": (t_sweep - t0) - info["startup_s"] - info["sweep_wall_s"],
+                    "cluster_teardown": info["teardown_s"],
+                    "execute_other": (t_sweep - t0) - info["startup_s"] - info["sweep_wall_s"] - info["teardown_s"],
                     "summary": t_summary - t_compare, "figures": t_figures - t_summary,
                     "svg_and_csv": t_staged - t_figures},
         "build_s": info["build_s"], "task_s": info["task_s"], "per_worker": info["per_worker"],

@@ -285,8 +285,19 @@ def orders_table(summary: dict[str, Any]) -> str:
                            "fitted over every point", "[Basilisk] over every point"], rows)
 
 
+def _near_floor(summary, engine, err) -> bool:
+    from .pareto import FLOOR_MARGIN
+
+    return err is not None and err <= FLOOR_MARGIN * summary["engines"][engine]["reference_floor_attitude_rad"]
+
+
+def _err_cell(summary, engine, err) -> str:
+    return _e(err) + (" (near floor)" if _near_floor(summary, engine, err) else "")
+
+
 def variants_table(summary: dict[str, Any]) -> str:
-    """Each adaptive point with Basilisk's semantics and the two alternatives."""
+    """Each adaptive point with Basilisk's semantics and the two alternatives; errors within
+    ``FLOOR_MARGIN`` x the reference floor are marked (their ratios measure the reference)."""
     from ..reporting import markdown_table
 
     rows = []
@@ -294,7 +305,7 @@ def variants_table(summary: dict[str, Any]) -> str:
         for v in e["variant_shift"]:
             cells = [ENGINE_SHORT[engine], v["scheme"], f"{v['tol']:g}"]
             base = v["basilisk"]
-            cells += [_e(base["attitude_error_rad"]), base["rhs_evaluations"]]
+            cells += [_err_cell(summary, engine, base["attitude_error_rad"]), base["rhs_evaluations"]]
             for name in ("extrapolate", "components"):
                 x = v.get(name)
                 if x is None:
@@ -302,12 +313,46 @@ def variants_table(summary: dict[str, Any]) -> str:
                 elif x["status"] != "ok":
                     cells += [x["status"], "-"]
                 else:
-                    cells += [f"{_e(x['attitude_error_rad'])} (x{_e(x.get('error_ratio'))})",
+                    cells += [f"{_err_cell(summary, engine, x['attitude_error_rad'])} (x{_e(x.get('error_ratio'))})",
                               f"{x['rhs_evaluations']} (x{_e(x.get('evaluations_ratio'))})"]
             rows.append(cells)
     return markdown_table(["engine", "scheme", "tol", "Basilisk: error [rad]", "evaluations",
                            "extrapolate: error (ratio)", "evaluations (ratio)", "components: error (ratio)",
                            "evaluations (ratio)"], rows)
+
+
+def variants_text(summary: dict[str, Any]) -> str:
+    """What the two options do to the adaptive points, from the points above the floor margin:
+    the range of error and evaluation ratios, and the BSM with one norm per component beside
+    MuJoCo (which groups per component)."""
+    lines = []
+    above = {}
+    for engine, e in summary["engines"].items():
+        for name in ("extrapolate", "components"):
+            pts = [(v, v[name]) for v in e["variant_shift"] if v.get(name) and "error_ratio" in v[name]
+                   and not _near_floor(summary, engine, v["basilisk"]["attitude_error_rad"])
+                   and not _near_floor(summary, engine, v[name]["attitude_error_rad"])]
+            above[(engine, name)] = pts
+            if not pts:
+                continue
+            r = sorted(x["error_ratio"] for _, x in pts)
+            n = sorted(x["evaluations_ratio"] for _, x in pts)
+            cost = ("exactly the same evaluations" if n[0] == n[-1] == 1.0 else
+                    f"{n[0]:.3g} to {n[-1]:.3g} times the evaluations")
+            what = "propagating the higher-order solution" if name == "extrapolate" else "one error norm per component"
+            lines.append(f"- **{ENGINE_SHORT[engine]}, {what}** ({len(pts)} points above the floor margin): the error "
+                         f"changes by a factor {r[0]:.2g} to {r[-1]:.2g} (median {r[len(r) // 2]:.2g}), with {cost}.")
+    mj = {(v["scheme"], v["tol"]): v["basilisk"] for v in summary["engines"]["mujoco"]["variant_shift"]}
+    pairs = [(v["basilisk"], x, mj.get((v["scheme"], v["tol"]))) for v, x in above.get(("bsm", "components"), [])]
+    pairs = [(b, x, m) for b, x, m in pairs if m and m["attitude_error_rad"]
+             and not _near_floor(summary, "mujoco", m["attitude_error_rad"])]
+    if pairs:
+        d = [abs(x["attitude_error_rad"] / m["attitude_error_rad"] - 1.0) for _, x, m in pairs]
+        g = [abs(b["attitude_error_rad"] / m["attitude_error_rad"] - 1.0) for b, _, m in pairs]
+        lines.append(f"- **BSM beside MuJoCo** (whose norm is per component), {len(pairs)} points: with one norm per "
+                     f"component the BSM's errors are within {100 * max(d):.2g} % of MuJoCo's; with Basilisk's "
+                     f"grouping (one norm per registered state) they differ by up to {100 * max(g):.2g} %.")
+    return "\n".join(lines) + "\n"
 
 
 def stops_table(summary: dict[str, Any]) -> str:
