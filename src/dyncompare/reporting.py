@@ -59,7 +59,7 @@ def runtime_table(csv_path: Path, *, book: bool = False) -> str:
 
 
 # ----------------------------------------------------------------------------- book form
-#: header of a scenario runtime CSV after its first column (the contract of scenarios.md)
+#: header of a scenario runtime CSV after its first column (the contract; :ref:`runtime protocol <conventions-runtime>`)
 SCENARIO_RUNTIME_HEADER = ["BSM [s]", "MuJoCo [s]", "Speedup (BSM/MuJoCo)"]
 #: the inverse ratio the book shows beside ``Speedup (BSM/MuJoCo)``
 INVERSE_RATIO_HEADER = "MuJoCo/BSM"
@@ -73,6 +73,11 @@ SCENARIO_RATIO_NOTE = (
 BASILISK_RATIO_NOTE = (
     "*Speedup BSM (Basilisk/ours)* is Basilisk's `spacecraft` time divided by our BSM's, *Speedup MuJoCo "
     "(MJScene/ours)* `MJScene`'s time divided by our MuJoCo engine's: above 1 ours is the faster one."
+)
+BASILISK_CHAIN_NOTE = (
+    "For the hinged chains (scenarioCompareFlexPanels) Basilisk's spacecraft carries each chain as an "
+    "nHingedRigidBodyStateEffector; *Basilisk NDOF* is the same spacecraft with spinningBodyNDOFStateEffector "
+    "chains, its ratio over our BSM's time beside it."
 )
 CSV_PRECISION_NOTE = (
     "Times as the CSV rounds them (four decimals of a second; fewer than three significant figures below "
@@ -149,11 +154,16 @@ def _basilisk_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], l
         if isinstance(c, dict) and all(k in c for k in keys):
             times = [float(c[k]) for k in keys]
             ratios = [times[1] / times[0], times[3] / times[2]]
-            out.append([row[0]] + [significant(v) for v in times + ratios])
+            # columns after the seventh (Basilisk's NDOF build of a chain case, "-" otherwise)
+            extra = ([significant(float(c["basilisk_ndof_s"])), significant(float(c["basilisk_ndof_s"]) / times[0])]
+                     if "basilisk_ndof_s" in c else list(row[7:]))
+            out.append([row[0]] + [significant(v) for v in times + ratios] + extra)
         else:  # the CSV's own digits
             from_csv = True
             out.append(list(row))
     notes = [BASILISK_RATIO_NOTE] + ([CSV_PRECISION_NOTE] if from_csv else [])
+    if len(header) > 7:
+        notes.insert(1, BASILISK_CHAIN_NOTE)
     return header, out, notes
 
 

@@ -57,6 +57,11 @@ SCENARIOS: dict[str, ScenarioInfo] = {
             "Reaction wheels and panels, free floating",
         ),
         ScenarioInfo(
+            "scenarioCompareFlexPanels",
+            "dyncompare.scenarios.compare_flex_panels",
+            "Flexible arrays as hinged chains, free floating",
+        ),  # one JSON block for all sizes (rows per N); bench takes --regime N=<n> all the same
+        ScenarioInfo(
             "scenarioCompareOrbitMultibody",
             "dyncompare.scenarios.compare_orbit_multibody",
             "Multibody spacecraft in orbit",
