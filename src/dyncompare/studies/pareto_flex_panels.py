@@ -1,11 +1,11 @@
 """scenarioCompareParetoFlexPanels: work-precision near the stability limit (series.md).
 
-The FlexPanels model at ``n_segments`` = 16: a 600 kg hub, diag(400, 380, 360) kg m^2, with
-two 60 kg, 3 m arrays, each a chain of N rigid segments (segment mass 60/N, half-length
-1.5/N m) on root hinges at (+-0.8, 0, 0) m with ``dcm_HB = I`` (both toward -x), every joint
-a light spring-damper (``panel_k`` 120 N m/rad, ``panel_c`` 0.05 N m s/rad), the root
-segments at 8 deg, hub rate [0.010, -0.020, 0.015] rad/s; horizon 10 s. Built here from
-:meth:`~dyncompare.spacecraft.chain.HingedChain.from_array`.
+The FlexPanels model (:mod:`dyncompare.scenarios.compare_flex_panels`) at ``n_segments`` =
+16: a 600 kg hub, diag(400, 380, 360) kg m^2, with two 60 kg, 3 m arrays, each a chain of N
+rigid segments (segment mass 60/N, half-length 1.5/N m) on root hinges at (+-0.8, 0, 0) m
+with ``dcm_HB = I`` (both toward -x), every joint a light spring-damper (``panel_k`` 120
+N m/rad, ``panel_c`` 0.05 N m s/rad), the root segments at 8 deg, hub rate [0.010, -0.020,
+0.015] rad/s; horizon 10 s.
 
 The fixed-step lists extend Basilisk's (rk2 1e-3 ... 3e-4, rk4 2.5e-3 ... 5e-4) to larger
 steps until each scheme stops: RK2 diverges, RK4 is refused by the case's own stability
@@ -17,27 +17,18 @@ t = 0 sample as the final state, 0.267 rad).
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
 from ..case import Case, InitialState, TimeGrid
+from ..scenarios import compare_flex_panels
 from ..scenarios.parameters import Param
-from ..spacecraft import Hub, Spacecraft
-from ..spacecraft.chain import HingedChain
 from . import pareto
 from .pareto import Config
 
 NAME = "scenarioCompareParetoFlexPanels"
 
-HUB_MASS = 600.0  # [kg]
-HUB_INERTIA = (400.0, 380.0, 360.0)  # [kg m^2], CoM at B
-ARRAY_MASS = 60.0  # [kg] per array
-ARRAY_LENGTH = 3.0  # [m] per array
-HINGE_X = 0.8  # [m] root hinges at (+-HINGE_X, 0, 0)
-THETA0_DEG = 8.0  # [deg] root segment of each chain
-OMEGA0_B = (0.010, -0.020, 0.015)  # [rad/s]
 #: Basilisk's defective point (series.md): 10 s is not a whole number of these steps
 BASILISK_DEFECT = ("rk2", 3.0e-4, 0.267)
 #: the RK2 step of this study in its place (10 s / 250 us = 40000 steps)
@@ -75,22 +66,22 @@ BASILISK = {
 }
 
 
-def chains(p: dict[str, Any]) -> tuple[HingedChain, HingedChain]:
-    """The two arrays of ``n_segments`` segments, toward -x from (+-0.8, 0, 0) m."""
-    n = p["n_segments"]
-    theta0 = np.zeros(n)
-    theta0[0] = math.radians(THETA0_DEG)
-    return tuple(HingedChain.from_array(name, n, ARRAY_MASS, ARRAY_LENGTH, p["panel_k"], p["panel_c"],
-                                        (x, 0.0, 0.0), np.eye(3), theta0=theta0)
-                 for name, x in (("array_px", HINGE_X), ("array_mx", -HINGE_X)))
+def flex_panels_parameters(p: dict[str, Any]) -> dict[str, Any]:
+    """scenarioCompareFlexPanels' parameters with this study's joints (``panel_k``,
+    ``panel_c``) and segment count; the rest at its defaults (both chains toward -x)."""
+    return compare_flex_panels.validate_parameters(panel_k=p["panel_k"], panel_c=p["panel_c"],
+                                                   n_segments_list=[p["n_segments"]], panel_layout="toward_minus_x")
 
 
 def base_case(p: dict[str, Any]) -> Case:
-    """The flexible spacecraft on the reference configuration (rkf78 at ``adaptive_dt``,
-    ``reference_tol``), final state recorded only; system CoM at rest at the origin."""
-    sc = Spacecraft(Hub(HUB_MASS, np.diag(HUB_INERTIA)), chains=chains(p))
+    """The flexible spacecraft of scenarioCompareFlexPanels (:func:`compare_flex_panels.spacecraft
+    <dyncompare.scenarios.compare_flex_panels.spacecraft>`) on the reference configuration
+    (rkf78 at ``adaptive_dt``, ``reference_tol``), final state recorded only; the system CoM
+    at rest at the origin."""
+    fp = flex_panels_parameters(p)
+    sc = compare_flex_panels.spacecraft(fp, p["n_segments"])
     grid = TimeGrid.from_horizon(p["adaptive_dt"], p["tf"], None)
-    return Case(sc, InitialState(np.zeros(3), np.zeros(3), omega_BN_B=OMEGA0_B), grid, integrator="rkf78",
+    return Case(sc, InitialState(np.zeros(3), np.zeros(3), omega_BN_B=fp["omega0_B"]), grid, integrator="rkf78",
                 tol=p["reference_tol"], name=f"pareto flex panels N={p['n_segments']}")
 
 

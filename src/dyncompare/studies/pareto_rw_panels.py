@@ -12,7 +12,6 @@ over their tolerance ladders; every engine against its own rkf78 reference at to
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 import numpy as np
@@ -60,18 +59,21 @@ BASILISK = {
 }
 
 
+def rw_panels_parameters() -> dict[str, Any]:
+    """scenarioCompareRwPanels' parameters at their defaults, both panels toward -x."""
+    return compare_rw_panels.validate_parameters(panel_layout="toward_minus_x")
+
+
 def spacecraft() -> Spacecraft:
-    """scenarioCompareRwPanels' spacecraft at its defaults with both panels toward -x."""
-    p = compare_rw_panels.validate_parameters()
-    sc = build_spacecraft(p, True)
-    panels = tuple(dataclasses.replace(q, dcm_HB=np.eye(3)) for q in sc.panels)
-    return dataclasses.replace(sc, panels=panels)
+    """scenarioCompareRwPanels' spacecraft at its defaults with both panels toward -x
+    (``dcm_HB = I`` for both)."""
+    return build_spacecraft(rw_panels_parameters(), True)
 
 
 def base_case(p: dict[str, Any]) -> Case:
     """The free flyer on the reference configuration (rkf78 at ``adaptive_dt``,
     ``reference_tol``), final state recorded only."""
-    rw = compare_rw_panels.validate_parameters()
+    rw = rw_panels_parameters()
     sc = spacecraft()
     grid = TimeGrid.from_horizon(p["adaptive_dt"], p["tf"], None)
     return Case(sc, initial_state(rw, sc, np.zeros(3), np.zeros(3)), grid, None, inputs(rw, sc),
