@@ -81,6 +81,10 @@ EXPECTED_FIGURES: dict[str, tuple[str, ...]] = {
     "validationBasilisk": ("attitudeFloor compact", "attitudeFloor extended"),
     "sweepOrbitDt": ("errorVsDt", "workPrecision"),
     "benchmarkScaling": ("runtime",),
+    "scenarioCompareParetoRwPanels": ("pareto", "frontier", "paretoPosition", "frontierPosition", "errorVsStep",
+                                      "variants"),
+    "scenarioCompareParetoFlexPanels": ("pareto", "frontier", "paretoPosition", "frontierPosition", "errorVsStep",
+                                        "variants"),
 }
 NEEDS_BASILISK = {"validationBasilisk": RESULTS_DIR / "validationBasilisk.json"}
 

@@ -33,7 +33,7 @@ NOTEBOOKS_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 
 #: the chapters checked (the Torque and OrbitMultibody chapters are not yet in this list)
 NOTEBOOKS = ["scenarioCompareOrbit", "scenarioCompareRwPanels", "validationBasilisk", "sweepOrbitDt",
-             "benchmarkScaling"]
+             "benchmarkScaling", "scenarioCompareParetoRwPanels", "scenarioCompareParetoFlexPanels"]
 
 #: what an allowed number may be (the first word of its reason)
 CATEGORIES = ("exponent", "constant", "default", "version", "dimension")

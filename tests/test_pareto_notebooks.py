@@ -1,7 +1,7 @@
-"""The two Pareto chapters: their prose carries no hand-typed measured number (the checker
-of test_notebook_prose), and each runs under nbval with a reduced sweep (its parameters
-cell rewritten in a copy; ``make book`` runs the defaults), dask included, its last cell
-calling the study's ``check``."""
+"""The two Pareto chapters run under nbval with a reduced sweep (its parameters cell
+rewritten in a copy; ``make book`` runs the defaults), dask included, their last code cell
+calling the study's ``check``. (Their prose is checked with the other chapters' by
+test_notebook_prose: no hand-typed measured number.)"""
 
 from __future__ import annotations
 
@@ -13,8 +13,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
-import test_notebook_prose as prose
 
 from dyncompare.paths import NOTEBOOKS_DIR
 
@@ -51,14 +49,6 @@ def _reduced_copy(name: str, folder: Path, results: Path) -> Path:
     path = folder / f"{name}.ipynb"
     path.write_text(json.dumps(nb))
     return path
-
-
-@pytest.mark.parametrize("name", NAMES)
-def test_no_hand_typed_number_in_the_prose(name, monkeypatch):
-    monkeypatch.setattr(prose, "NOTEBOOKS_DIR", NOTEBOOKS_DIR)
-    bad = [f"{cid}: {tok!r} in ...{ctx}..." for cid, tok, ctx, verdict in prose.classify(name) if verdict == "UNEXPLAINED"]
-    assert not bad, "\n".join(bad)
-    prose.test_every_glued_key_in_the_prose_is_glued_unconditionally_once(name)
 
 
 @pytest.mark.parametrize("name", NAMES)

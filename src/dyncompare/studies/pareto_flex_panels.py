@@ -1,4 +1,4 @@
-"""scenarioCompareParetoFlexPanels: work-precision near the stability limit (series.md).
+"""scenarioCompareParetoFlexPanels: work-precision near the stability limit.
 
 The FlexPanels model (:mod:`dyncompare.scenarios.compare_flex_panels`) at ``n_segments`` =
 16: a 600 kg hub, diag(400, 380, 360) kg m^2, with two 60 kg, 3 m arrays, each a chain of N
@@ -29,7 +29,7 @@ from .pareto import Config
 
 NAME = "scenarioCompareParetoFlexPanels"
 
-#: Basilisk's defective point (series.md): 10 s is not a whole number of these steps
+#: Basilisk's defective point: 10 s is not a whole number of these steps
 BASILISK_DEFECT = ("rk2", 3.0e-4, 0.267)
 #: the RK2 step of this study in its place (10 s / 250 us = 40000 steps)
 BASILISK_DEFECT_REPLACEMENT_S = 2.5e-4
@@ -49,7 +49,7 @@ PARAMETERS = pareto.sweep_parameters(
     Param("panel_c", 0.05, "N m s/rad", "damping of every joint", low=0.0),
 ]
 
-#: [Basilisk] final attitude error at 10 s of Basilisk's BSM (series.md)
+#: [Basilisk] final attitude error at 10 s of Basilisk's BSM (Basilisk's series)
 BASILISK_ATTITUDE = {
     Config("rk4", 2.5e-3).key: 3.52e-10, Config("rk4", 5e-4).key: 1.25e-12,
     Config("rkf45", 0.1, 1e-4).key: 6.5e-8, Config("rkf45", 0.1, 1e-12).key: 6.3e-14,

@@ -1,5 +1,5 @@
 """scenarioCompareParetoRwPanels: work-precision of the integrator family on the
-wheel-and-panel free flyer (series.md), both engines.
+wheel-and-panel free flyer (Basilisk's series), both engines.
 
 The spacecraft of scenarioCompareRwPanels at its defaults (hub 600 kg, three motor-driven
 wheels, two 50 kg spring-damper panels) with **both panels toward -x** (``dcm_HB = I`` for
@@ -36,7 +36,7 @@ PARAMETERS = pareto.sweep_parameters(
     compare_workers=[1],
 )
 
-#: [Basilisk] final attitude error at 30 s of Basilisk's BSM (series.md)
+#: [Basilisk] final attitude error at 30 s of Basilisk's BSM (Basilisk's series)
 BASILISK_ATTITUDE = {
     Config("rk4", 0.4).key: 3.97e-4, Config("rk4", 0.2).key: 1.77e-5, Config("rk4", 0.1).key: 8.62e-7,
     Config("rk4", 0.05).key: 4.61e-8, Config("rk4", 0.02).key: 1.06e-9, Config("rk4", 0.01).key: 6.27e-11,
@@ -47,7 +47,7 @@ BASILISK_ATTITUDE = {
     Config("rkf78", 0.5, 1e-6).key: 9.19e-8, Config("rkf78", 0.5, 1e-9).key: 2.07e-9,
     Config("rkf78", 0.5, 1e-12).key: 6.22e-12,
 }
-#: Basilisk's other numbers of this study (series.md)
+#: Basilisk's other numbers of this study
 BASILISK = {
     "source": pareto.BASILISK_SOURCE,
     "reference_floor_rad": 6.2e-12,
