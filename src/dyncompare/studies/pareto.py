@@ -438,12 +438,14 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
         The spec plus ``status`` (``ok``, ``diverged``, ``refused``), ``message``,
         ``sigma_BN`` and ``r_BN_N`` (final, lists), ``wall_s`` (median) and
         ``wall_trials_s``, ``warmup_s``, ``build_s``, ``rhs_evaluations``, ``accepted``,
-        ``rejected``, ``trials_identical``, ``pid``, ``task_wall_s``.
+        ``rejected``, ``trials_identical``, ``pid``, ``task_wall_s``, and the CPU time of
+        this process during the warm-up and during the timed runs, ``warmup_cpu_s`` and
+        ``runs_cpu_s`` (below the wall times when the process waited for a core).
     """
     start = time.perf_counter()
     out: dict[str, Any] = {k: v for k, v in spec.items() if k != "params"}
     out.update(pid=os.getpid(), host=os.uname().nodename, status="ok", message=None, wall_s=None,
-               wall_trials_s=[], warmup_s=0.0, build_s=0.0, sigma_BN=None, r_BN_N=None, rhs_evaluations=None,
+               wall_trials_s=[], warmup_s=0.0, warmup_cpu_s=0.0, runs_cpu_s=0.0, build_s=0.0, sigma_BN=None, r_BN_N=None, rhs_evaluations=None,
                accepted=None, rejected=None, trials_identical=None)
     config = _config_of(spec)
     study = study_of(spec["module"])
@@ -458,12 +460,14 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
     out["build_s"] = time.perf_counter() - start
     trajectories = []
     try:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         PlannedRun(planned.engine, planned.grid.with_steps(1)).execute()
-        out["warmup_s"] = time.perf_counter() - t0
+        out["warmup_s"], out["warmup_cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
+        c0 = time.process_time()
         while len(trajectories) < spec["timing_trials"] and (
                 not trajectories or sum(t.runtime_s for t in trajectories) < spec.get("timing_budget_s", math.inf)):
             trajectories.append(planned.execute())
+        out["runs_cpu_s"] = time.process_time() - c0
     except Exception as exc:  # noqa: BLE001 - every raised error of a propagation is a divergence
         out.update(status="diverged", message=f"{type(exc).__name__}: {exc}", task_wall_s=time.perf_counter() - start)
         return out
@@ -586,16 +590,22 @@ def execute(study: Study, p: dict[str, Any], n_workers: int | None = None,
 
 
 def _cost_breakdown(results: list[dict[str, Any]]) -> dict[str, Any]:
-    """Compile (warm-ups), build, propagation and task overhead, summed and per worker."""
+    """Compile (warm-ups), build, propagation and task overhead, summed and per worker; the
+    CPU time of compile and propagation beside their wall time (a worker that waits for a
+    core shows a CPU time below its wall time)."""
     per: dict[int, dict[str, float]] = {}
     for r in results:
-        w = per.setdefault(r["pid"], {"compile_s": 0.0, "build_s": 0.0, "runs_s": 0.0, "task_s": 0.0, "tasks": 0})
+        w = per.setdefault(r["pid"], {"compile_s": 0.0, "compile_cpu_s": 0.0, "build_s": 0.0, "runs_s": 0.0,
+                                      "runs_cpu_s": 0.0, "task_s": 0.0, "tasks": 0})
         w["compile_s"] += r["warmup_s"]
+        w["compile_cpu_s"] += r["warmup_cpu_s"]
+        w["runs_cpu_s"] += r["runs_cpu_s"]
         w["build_s"] += r["build_s"]
         w["runs_s"] += sum(r["wall_trials_s"])
         w["task_s"] += r["task_wall_s"]
         w["tasks"] += 1
-    total = {k: float(sum(w[k] for w in per.values())) for k in ("compile_s", "build_s", "runs_s", "task_s")}
+    total = {k: float(sum(w[k] for w in per.values()))
+             for k in ("compile_s", "compile_cpu_s", "build_s", "runs_s", "runs_cpu_s", "task_s")}
     sweep_runs = float(sum(sum(r["wall_trials_s"]) for r in results if r["role"] == "sweep"))
     return {**total, "sweep_runs_s": sweep_runs, "per_worker": {str(k): v for k, v in sorted(per.items())},
             "ideal_wall_s": float(max((w["compile_s"] + w["runs_s"] for w in per.values()), default=0.0))}
@@ -674,7 +684,8 @@ def _row(res: dict[str, Any], ref: dict[str, Any] | None) -> dict[str, Any]:
         "message": res["message"], "attitude_error_rad": None, "position_error_m": None, "wall_s": res["wall_s"],
         "wall_trials_s": res["wall_trials_s"], "rhs_evaluations": res["rhs_evaluations"],
         "accepted_steps": res["accepted"], "rejected_steps": res["rejected"],
-        "trials_identical": res["trials_identical"], "warmup_s": res["warmup_s"], "build_s": res["build_s"],
+        "trials_identical": res["trials_identical"], "warmup_s": res["warmup_s"],
+        "warmup_cpu_s": res["warmup_cpu_s"], "build_s": res["build_s"],
         "worker_pid": res["pid"],
     }
     if res["status"] == "ok" and ref is not None and ref["status"] == "ok":
@@ -919,6 +930,7 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
     from .pareto_figures import plot_results  # noqa: PLC0415
 
     start = time.perf_counter()
+    load_start = os.getloadavg()[0]
     if results_dir is not None:
         params["results_dir"] = results_dir
     p = validate_parameters(study, params, extra_check)
@@ -964,10 +976,15 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
     summary["harness"] = {
         "definition": "harness_s = study_wall_s - ideal_wall_s, ideal_wall_s = the largest compile_s + runs_s of "
                       "one worker (what the study would take with nothing but compiling and propagating); "
-                      "compare_workers re-runs excluded",
+                      "compare_workers re-runs excluded; *_cpu_s: CPU time of the worker processes (below the "
+                      "wall time when they waited for a core); load_average: the machine's 1-minute load average "
+                      "at the start and at the end of the study",
+        "load_average": [load_start, os.getloadavg()[0]],
         "study_wall_s": wall, "ideal_wall_s": info["ideal_wall_s"], "harness_s": harness_s,
         "harness_fraction_of_runs": harness_s / max(critical["runs_s"], 1e-12),
-        "compile_s": info["compile_s"], "compile_critical_worker_s": critical["compile_s"],
+        "harness_fraction_of_ideal": harness_s / max(info["ideal_wall_s"], 1e-12),
+        "compile_s": info["compile_s"], "compile_cpu_s": info["compile_cpu_s"],
+        "compile_critical_worker_s": critical["compile_s"], "runs_cpu_s": info["runs_cpu_s"],
         "runs_s": info["runs_s"], "runs_critical_worker_s": critical["runs_s"], "sweep_runs_s": info["sweep_runs_s"],
         "parts_s": {"validate": t0 - start, "cluster_startup": info["startup_s"],
                     "sweep_beyond_ideal": info["sweep_wall_s"] - info["ideal_wall_s"],
@@ -985,7 +1002,8 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
 
 
 def _timing_entry(info: dict[str, Any]) -> dict[str, Any]:
-    return {k: info[k] for k in ("sweep_wall_s", "startup_s", "compile_s", "runs_s", "task_s", "ideal_wall_s",
+    return {k: info[k] for k in ("sweep_wall_s", "startup_s", "compile_s", "compile_cpu_s", "runs_s", "runs_cpu_s",
+                                 "task_s", "ideal_wall_s",
                                  "workers")}
 
 

@@ -375,10 +375,12 @@ def harness_table(summary: dict[str, Any]) -> str:
             ["of which propagating", _e(h["runs_critical_worker_s"])],
             ["harness (the rest)", _e(h["harness_s"])]]
     rows += [[f"  {k.replace('_', ' ')}", _e(v)] for k, v in h["parts_s"].items()]
-    rows += [["compile, all workers", _e(h["compile_s"])], ["propagation, all workers", _e(h["runs_s"])],
+    rows += [["compile, all workers", _e(h["compile_s"])], ["  CPU time of it", _e(h["compile_cpu_s"])],
+             ["propagation, all workers", _e(h["runs_s"])], ["  CPU time of it", _e(h["runs_cpu_s"])],
              ["engine builds (excluded from the wall times)", _e(h["build_s"])]]
     text = markdown_table(["part", "time [s]"], rows)
-    wrows = [[k, _e(v["sweep_wall_s"]), _e(v["startup_s"]), _e(v["compile_s"]), _e(v["runs_s"])]
+    wrows = [[k, _e(v["sweep_wall_s"]), _e(v["startup_s"]), _e(v["compile_s"]), _e(v["compile_cpu_s"]),
+              _e(v["runs_s"]), _e(v["runs_cpu_s"])]
              for k, v in summary["by_workers"].items()]
     return text + "\n" + markdown_table(["workers", "sweep wall [s]", "cluster start-up [s]", "compile, summed [s]",
-                                          "propagation, summed [s]"], wrows)
+                                          "its CPU time [s]", "propagation, summed [s]", "its CPU time [s]"], wrows)
