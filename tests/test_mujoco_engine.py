@@ -432,3 +432,27 @@ def test_shortened_pipeline_refuses_models_it_would_get_wrong():
         "<mujoco><worldbody><body><freejoint/><geom size='1'/></body></worldbody></mujoco>")
     with pytest.raises(ValueError, match="constraints enabled.*contacts enabled"):
         check_smooth_only(spec.compile())
+
+
+@pytest.mark.parametrize("diag", [(900.0, 800.0, 600.0), (600.0, 800.0, 900.0), (1200.0, 2000.0, 1900.0)])
+def test_body_inertia_in_any_order_compiles_to_the_tensor(diag):
+    """A diagonal inertia in any order compiles to that tensor (MuJoCo sorts the moments and
+    rotates the inertial frame; the rotation is lost if ipos is unset, which is refused).
+    Tolerance: the 90-degree rotation quaternion (entries 1/sqrt(2)) rounds, 8e-15 relative
+    measured."""
+    from dyncompare.engines.mujoco.spec_parts import _new_spec, set_body_inertia  # noqa: PLC0415
+
+    spec = _new_spec("t")
+    body = spec.worldbody.add_body(name="b")
+    body.add_freejoint()
+    body.explicitinertial = True
+    body.mass = 1.0
+    with pytest.raises(ValueError, match="ipos"):
+        set_body_inertia(body, np.diag(diag))
+    body.ipos = [0.0, 0.0, 0.0]
+    set_body_inertia(body, np.diag(diag))
+    tol = dict(rtol=0.0, atol=2e-14 * max(diag))
+    assert_allclose(body_tensor(spec.compile(), 1), np.diag(diag), **tol)
+    hub = Hub(600.0, np.diag(diag))
+    model = MujocoMultibodyEngine(make_case(Spacecraft(hub, (), ()))).model
+    assert_allclose(body_tensor(model, 1), np.diag(diag), **tol)

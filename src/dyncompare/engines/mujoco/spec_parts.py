@@ -38,7 +38,20 @@ def set_body_inertia(body, inertia: np.ndarray) -> None:
     principal moments + inertial frame quaternion: MuJoCo's own compile-time
     diagonalisation of ``fullinertia`` reproduces a non-principal tensor only to ~1e-7
     relative, which would be a model difference between the engines.
+
+    The body's ``ipos`` must be set first: MuJoCo 3.11's compiler keeps the principal-axes
+    rotation it finds for ``fullinertia`` only when ``ipos`` is given; with ``ipos`` unset
+    (``nan``, the MjSpec default) it keeps the sorted moments with an identity ``iquat``,
+    so ``diag(1200, 2000, 1900)`` would compile as ``diag(2000, 1900, 1200)``.
+
+    Raises
+    ------
+    ValueError
+        If ``body.ipos`` is not set (not finite).
     """
+    if not np.all(np.isfinite(body.ipos)):
+        raise ValueError(f"body {body.name!r}: ipos = {list(body.ipos)} is unset; set the CoM position (ipos) before "
+                         "the inertia (MuJoCo drops fullinertia's principal axes for a body without ipos)")
     i = np.asarray(inertia, dtype=float)
     if np.array_equal(i, np.diag(np.diag(i))):
         moments = _principal(np.diag(i))
