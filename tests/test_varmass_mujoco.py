@@ -172,9 +172,10 @@ def _no_flow(damped: bool):
 def test_no_flow_conserves_momentum_and_energy():
     """Thruster off, zero flow, free space: a rigid spacecraft with slosh. MuJoCo's own
     invariants (subtree angular momentum about the CoM, kinetic energy about the CoM + springs)
-    equal the BSM's at the same state (1e-12 relative) and, undamped, are conserved to RK4
-    truncation (measured ~1e-10 relative over 60 s; bound 1e-8, as the BSM's test); damped,
-    the momentum is conserved and the energy decreases at every record."""
+    equal the BSM's at the same state (measured 1e-16, 3e-16 relative; bound 1e-12) and,
+    undamped, are conserved to RK4 truncation over 60 s (measured: momentum 1.5e-11, energy
+    8.6e-9 relative, both the BSM's own drift to three digits; bound 1e-8 as the BSM's test);
+    damped, the momentum is conserved and the energy decreases at every record."""
     omega0 = np.array([0.01, -0.02, 0.015])
     for damped in (False, True):
         sc = _no_flow(damped)
@@ -194,8 +195,9 @@ def test_no_flow_conserves_momentum_and_energy():
 
 def test_no_flow_agrees_with_bsm():
     """Thruster off, zero flow, free space, 20 s: the two engines agree to the round-off floor
-    (measured: sigma 2e-16, omega 1e-17 rad/s, slosh 1e-16; bounds 100x the measured floor,
-    still 1e6 below the dt^4 truncation error of either engine)."""
+    (measured: sigma 2.5e-16, omega 1.7e-18 rad/s, slosh 2.2e-16; bounds 400x the measured
+    sigma: far below the quaternion-vs-MRP truncation difference a spinning case shows, see
+    test_off_axis_thrust_torque_agrees_with_bsm)."""
     sc = _no_flow(True)
     bsm, mj = _pair(sc, 0.0)
     state = (Z, Z, Z, np.array([0.01, -0.02, 0.015]))
