@@ -139,6 +139,28 @@ def test_compiled_matches_reference_bitwise():
         np.testing.assert_array_equal(ref, fast)
 
 
+def test_outputs_are_the_bsm_quantities():
+    """outputs(): the system CoM of the initial state is the one asked for (measured exact;
+    bounds 1e-8 m of 7000 km, 1e-11 m/s) and over 10 s of the burn equals the BSM's com_state
+    (measured 3.3e-9 m, 8e-12 m/s; bounds 1e-7 m, 1e-9 m/s); the slosh and mass columns are the
+    BSM's states."""
+    sc = series_spacecraft()
+    bsm, mj = _pair(sc, MU_EARTH, gravity="uniform", frame="com_relative")
+    state = series_initial_state(MU_EARTH)
+    t, s_b = bsm.propagate(bsm.initial_state(*state), DT, 200, 50)
+    t, s_m = mj.propagate(mj.initial_state(*state), DT, 200, 50, compiled=True)
+    out = mj.outputs(t, s_m)
+    np.testing.assert_allclose(out["r_CN_N"][0], state[0], rtol=0, atol=1e-8)
+    np.testing.assert_allclose(out["v_CN_N"][0], state[1], rtol=0, atol=1e-11)
+    com_b = [bsm.com_state(y) for y in s_b]
+    np.testing.assert_allclose(out["r_CN_N"], [r for r, _ in com_b], rtol=0, atol=1e-7)
+    np.testing.assert_allclose(out["v_CN_N"], [v for _, v in com_b], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(out["rho"], s_b[:, [18, 21, 24]], rtol=0, atol=1e-13)
+    np.testing.assert_array_equal(out["m_smd"], s_b[:, [20, 23, 26]])
+    np.testing.assert_allclose(out["phi"], s_b[:, 13], rtol=0, atol=1e-13)
+    assert out["m_total"][-1] == pytest.approx(sc.wet_mass - sc.mass_flow * t[-1], abs=1e-10)
+
+
 # ------------------------------------------------------------------------------ mass budget
 
 

@@ -264,7 +264,7 @@ def mass_rate_load(y, a, mdot_sc):
     ``r_k`` / rates ``r_k'`` (B frame) are those of the state, as the BSM computes them.
     """
     par = a.par
-    if par[P_UPDATE_ONLY] != 0.0:
+    if par[P_UPDATE_ONLY] != 0.0 or par[P_HAS_TANK] == 0.0:
         return
     out = a.scratch[2:8]
     o = a.o_mass
@@ -533,6 +533,11 @@ class VarMassMujoco:
     first_stage_zero_flow, tank_inertia_rate, update_only
         As :class:`~dyncompare.engines.bsm.varmass.VarMassBsm`; ``update_only=False`` adds the
         BSM's mass-rate terms as generalized forces (:func:`mass_rate_load`).
+
+    Notes
+    -----
+    Every evaluation rewrites the mass properties of the one compiled ``model``: run one
+    propagation of an instance at a time (each has its own ``mjData``, the model is shared).
     """
 
     name = "mujoco-varmass"
@@ -768,3 +773,32 @@ class VarMassMujoco:
             spring = sum(0.5 * sm.k * s[k, self.smd_qpos[i]] ** 2 for i, sm in enumerate(self.sc.smds))
             E[k] = 0.5 * float(d.qvel @ mv) - 0.5 * M * float(vc @ vc) + spring
         return r_C, v_C, H, E
+
+    def outputs(self, t_s: np.ndarray, states: np.ndarray) -> dict[str, np.ndarray]:
+        """Recorded states as the scenario's quantities (all inertial N frame, SI units), shape (N, ...):
+
+        ``t_s``; ``r_CN_N``, ``v_CN_N`` (system CoM, MuJoCo subtree CoM of the current masses);
+        ``r_BN_N``, ``v_BN_N`` (hub origin B); ``sigma_BN`` (short set), ``omega_BN_B``;
+        ``m_total``, ``m_tank``, ``m_pendulum``, ``m_smd`` (N, n_smd); ``phi``, ``theta``,
+        ``phi_dot``, ``theta_dot``; ``rho``, ``rho_dot`` (N, n_smd). The columns of
+        :meth:`to_bsm_layout` are the same numbers in VarMassBsm's state layout.
+        """
+        s = np.atleast_2d(np.asarray(states, float))
+        b = self.to_bsm_layout(s)
+        r_C, v_C, _, _ = self.com_and_invariants(s)
+        out = {"t_s": np.asarray(t_s, float), "r_CN_N": r_C, "v_CN_N": v_C, "r_BN_N": b[:, 0:3], "v_BN_N": b[:, 3:6],
+               "sigma_BN": b[:, 6:9], "omega_BN_B": b[:, 9:12],
+               "m_total": np.array([self.total_mass(y) for y in s])}
+        k = 12
+        if self.sc.tank is not None:
+            out["m_tank"] = b[:, k]
+            k += 1
+        if self.has_pendulum:
+            for n in ("phi", "theta", "phi_dot", "theta_dot", "m_pendulum"):
+                out[n] = b[:, k]
+                k += 1
+        n_s = len(self.sc.smds)
+        out["rho"] = b[:, k:k + 3 * n_s:3]
+        out["rho_dot"] = b[:, k + 1:k + 3 * n_s:3]
+        out["m_smd"] = b[:, k + 2:k + 3 * n_s:3]
+        return out
