@@ -188,7 +188,7 @@ class VarMassArgs(_Fields):
 # the kernel, in pieces (compiled; their .py_func is the reference path)
 
 
-@jit(cache=False)
+@jit
 def mass_rates(y, a, ydot):
     """Propellant mass rates into ``ydot`` and the model's mass properties from ``y``.
 
@@ -237,7 +237,7 @@ def mass_rates(y, a, ydot):
     return mdot_sc
 
 
-@jit(cache=False)
+@jit
 def load_state(y, a):
     """``qpos``, ``qvel`` from ``y``, the free-joint quaternion divided by its norm (a copy)."""
     qpos, qvel = a.qpos, a.qvel
@@ -251,7 +251,7 @@ def load_state(y, a):
         qpos[3 + j] = y[3 + j] / n
 
 
-@jit(cache=False)
+@jit
 def mass_rate_load(y, a, mdot_sc):
     """The BSM's mass-rate terms (``update_only=False``; nothing otherwise) as a hub force
     ``dF`` at B and a hub torque ``dT``, both in B (kept in ``scratch[2:8]``), into the free
@@ -334,7 +334,7 @@ def mass_rate_load(y, a, mdot_sc):
         qfrc[3 + r] = out[3 + r]
 
 
-@jit(cache=False)
+@jit
 def apply_loads(y, a):
     """Zero ``xfrc_applied`` / ``qfrc_applied``, then the thrust and the pendulum damping
     (after ``mj_fwdPosition``)."""
@@ -367,7 +367,7 @@ def apply_loads(y, a):
         qfrc[a.pend_dof + 1] = -par[P_DAMP] * L * L * y[nq + a.pend_dof + 1]
 
 
-@jit(cache=False)
+@jit
 def gravity_and_frame(y, a, ydot):
     """Gravity into ``xfrc_applied`` (after every other load), and the ``com_relative`` frame.
 
@@ -444,7 +444,7 @@ def gravity_and_frame(y, a, ydot):
     ydot[o_f + 5] = azz
 
 
-@jit(cache=False)
+@jit
 def finish(y, a, ydot):
     """``qpos' = qvel`` (quaternion: ``q (x) (0, w) / 2`` at the unit quaternion), ``qvel' = qacc``."""
     qpos, qacc = a.qpos, a.qacc
@@ -489,7 +489,7 @@ def reference_post_step(y: np.ndarray, a: VarMassArgs) -> int:
 
 if capi.AVAILABLE:
 
-    @jit(cache=False)
+    @jit
     def compiled_rhs(t, y, a, ydot):
         """:func:`reference_rhs` compiled, MuJoCo's C API in between the same pieces."""
         m = capi.as_voidptr(a.m_addr)
@@ -505,7 +505,7 @@ if capi.AVAILABLE:
         capi.mj_fwdConstraint(m, d)
         finish(y, a, ydot)
 
-    compiled_post_step = jit(cache=False)(reference_post_step)
+    compiled_post_step = jit(reference_post_step)
 else:  # pragma: no cover - without numba
     compiled_rhs = compiled_post_step = None
 
