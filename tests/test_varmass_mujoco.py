@@ -83,8 +83,8 @@ def test_model_matches_description():
 def test_rewritten_mass_properties_equal_mj_setConst():
     """After one evaluation at depleted masses the model's body_mass, body_inertia and
     body_subtreemass are those of a model compiled at these masses (and body_subtreemass that
-    mj_setConst computes): the cheap in-place rewrite leaves nothing stale that the forward
-    dynamics reads."""
+    mj_setConst computes), and the derivative is that of such a model: the cheap in-place
+    rewrite leaves nothing stale that the forward dynamics reads."""
     sc = series_spacecraft()
     mj = VarMassMujoco(sc, MU_EARTH, frame="com_relative")
     y = mj.initial_state(*series_initial_state(MU_EARTH))
@@ -103,6 +103,14 @@ def test_rewritten_mass_properties_equal_mj_setConst():
     copy = model.__copy__()
     mujoco.mj_setConst(copy, mujoco.MjData(copy))
     np.testing.assert_allclose(model.body_subtreemass, copy.body_subtreemass, rtol=4 * EPS)
+    # and the derivative equals that of an engine compiled at the depleted masses (every
+    # mj_setConst constant fresh): measured bit-identical, bound 4 eps of each component's scale
+    ydot = np.zeros_like(y)
+    rhs(0.0, y, VarMassMujoco(sc, MU_EARTH, frame="com_relative").args(False), ydot)
+    fresh_engine = VarMassMujoco(scaled, MU_EARTH, frame="com_relative")
+    ydot_fresh = np.zeros_like(y)
+    rhs(0.0, y, fresh_engine.args(False), ydot_fresh)
+    np.testing.assert_allclose(ydot, ydot_fresh, rtol=4 * EPS, atol=4 * EPS * np.abs(ydot).max())
 
 
 def test_pendulum_damping_is_the_bob_force():

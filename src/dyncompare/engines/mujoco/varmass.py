@@ -24,7 +24,9 @@ rewritten from the mass states: ``body_mass`` and ``body_inertia`` of the tank l
 slosh bodies, and ``body_subtreemass`` of every body (``mj_comPos`` divides by it; it is what
 ``mj_setConst`` would fill). Each depleting mass is its own body whose CoM is fixed in that
 body (``body_ipos``, ``body_iquat`` never change), so these three arrays are all that moves.
-The point-mass bodies compile with a placeholder inertia (MuJoCo's compiler refuses a moving
+Of what else ``mj_setConst`` fills, only ``dof_M0`` enters the smooth dynamics (``mj_crb`` copies it
+into the diagonal of M for "simple" dofs); this model has none (the hub has children; checked
+when built). The point-mass bodies compile with a placeholder inertia (MuJoCo's compiler refuses a moving
 body without one) that is set to exactly 0 before any evaluation.
 
 Loads: gravity per body at its CoM (``gravity="per_body"``, as the multibody engine) or the
@@ -140,6 +142,10 @@ def varmass_spec(sc: VarMassSpacecraft) -> mujoco.MjSpec:
 def varmass_model(sc: VarMassSpacecraft) -> mujoco.MjModel:
     """Compiled :func:`varmass_spec`, the point-mass bodies' placeholder inertia set to 0."""
     model = varmass_spec(sc).compile()
+    if sc.tank is not None and np.any(model.dof_simplenum > 0):  # pragma: no cover - the hub has children
+        # mj_crb fills M of "simple" dofs from the mj_setConst constant dof_M0, which the
+        # per-evaluation mass rewrite does not update
+        raise RuntimeError("variable-mass model has simple dofs; their mass matrix would be stale")
     for name in [PENDULUM_BODY] + [f"smd{i}" for i in range(len(sc.smds))]:
         if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name) >= 0:
             model.body_inertia[model.body(name).id] = 0.0
