@@ -228,7 +228,7 @@ def mass_rates(y, a, ydot):
         mdot_sc = -flow
         bm = a.body_mass
         bm[a.mass_body[0]] = m_T
-        ti = 0.4 * m_T * par[P_R] * par[P_R]
+        ti = 0.4 * m_T * (par[P_R] * par[P_R])  # as the BSM: (0.4 m) R**2
         for j in range(3):
             a.body_inertia[a.mass_body[0], j] = ti
         for k in range(1, n_m):
