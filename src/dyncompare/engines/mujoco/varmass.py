@@ -24,7 +24,7 @@ rewritten from the mass states: ``body_mass`` and ``body_inertia`` of the tank l
 slosh bodies, and ``body_subtreemass`` of every body (``mj_comPos`` divides by it; it is what
 ``mj_setConst`` would fill). Each depleting mass is its own body whose CoM is fixed in that
 body (``body_ipos``, ``body_iquat`` never change), so these three arrays are all that moves.
-Of what else ``mj_setConst`` fills, only ``dof_M0`` enters the smooth dynamics (``mj_crb`` copies it
+Of what else ``mj_setConst`` fills, only ``dof_M0`` enters the smooth dynamics (the mass-matrix assembly, ``mj_makeM``, copies it
 into the diagonal of M for "simple" dofs); this model has none (the hub has children; checked
 when built). The point-mass bodies compile with a placeholder inertia (MuJoCo's compiler refuses a moving
 body without one) that is set to exactly 0 before any evaluation.
@@ -40,7 +40,10 @@ mass-rate terms as a generalized force on the free joint (``qfrc_applied``, see
 
 The kernel is written once in numba-compatible pieces: the reference path runs their Python
 originals between the ``mujoco`` bindings' calls, the compiled path the same pieces compiled
-with MuJoCo's C API in between (:mod:`.capi`); both give bit-identical derivatives.
+with MuJoCo's C API in between (:mod:`.capi`); both give bit-identical derivatives. The MuJoCo
+calls are the smooth-dynamics subset of :mod:`.kernels` (``mj_kinematics``, ``mj_comPos``,
+``mj_makeM``, ``mj_factorM``, loads, ``mj_comVel``, ``mj_passive``, ``mj_rne``,
+``mj_fwdAcceleration``; ``qvel' = qacc_smooth``), checked by :func:`.kernels.check_smooth_only`.
 """
 
 from __future__ import annotations
@@ -56,6 +59,7 @@ from ...case import hub_origin_state
 from ...jit import JIT_ENABLED, jit
 from ...spacecraft.propulsion import VarMassSpacecraft
 from . import capi
+from .kernels import check_smooth_only
 from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, dcm_to_mujoco_quat, frame_values
 
 TANK_BODY = "tank_load"
@@ -143,7 +147,7 @@ def varmass_model(sc: VarMassSpacecraft) -> mujoco.MjModel:
     """Compiled :func:`varmass_spec`, the point-mass bodies' placeholder inertia set to 0."""
     model = varmass_spec(sc).compile()
     if sc.tank is not None and np.any(model.dof_simplenum > 0):  # pragma: no cover - the hub has children
-        # mj_crb fills M of "simple" dofs from the mj_setConst constant dof_M0, which the
+        # mj_makeM fills M of "simple" dofs from the mj_setConst constant dof_M0, which the
         # per-evaluation mass rewrite does not update
         raise RuntimeError("variable-mass model has simple dofs; their mass matrix would be stale")
     for name in [PENDULUM_BODY] + [f"smd{i}" for i in range(len(sc.smds))]:
@@ -161,7 +165,8 @@ class _Fields(NamedTuple):
     d_addr: int
     qpos: np.ndarray
     qvel: np.ndarray
-    qacc: np.ndarray
+    qacc_smooth: np.ndarray
+    qfrc_bias: np.ndarray
     xpos: np.ndarray
     xipos: np.ndarray
     xmat: np.ndarray
@@ -194,7 +199,7 @@ class VarMassArgs(_Fields):
 # the kernel, in pieces (compiled; their .py_func is the reference path)
 
 
-@jit
+@jit(nrt=False)
 def mass_rates(y, a, ydot):
     """Propellant mass rates into ``ydot`` and the model's mass properties from ``y``.
 
@@ -243,7 +248,7 @@ def mass_rates(y, a, ydot):
     return mdot_sc
 
 
-@jit
+@jit(nrt=False)
 def load_state(y, a):
     """``qpos``, ``qvel`` from ``y``, the free-joint quaternion divided by its norm (a copy)."""
     qpos, qvel = a.qpos, a.qvel
@@ -257,7 +262,7 @@ def load_state(y, a):
         qpos[3 + j] = y[3 + j] / n
 
 
-@jit
+@jit(nrt=False)
 def mass_rate_load(y, a, mdot_sc):
     """The BSM's mass-rate terms (``update_only=False``; nothing otherwise) as a hub force
     ``dF`` at B and a hub torque ``dT``, both in B (kept in ``scratch[2:8]``), into the free
@@ -340,10 +345,10 @@ def mass_rate_load(y, a, mdot_sc):
         qfrc[3 + r] = out[3 + r]
 
 
-@jit
+@jit(nrt=False)
 def apply_loads(y, a):
     """Zero ``xfrc_applied`` / ``qfrc_applied``, then the thrust and the pendulum damping
-    (after ``mj_fwdPosition``)."""
+    (after the position stage)."""
     par = a.par
     xfrc, xipos, xmat, qfrc = a.xfrc, a.xipos, a.xmat, a.qfrc_applied
     bm = a.body_mass
@@ -373,7 +378,7 @@ def apply_loads(y, a):
         qfrc[a.pend_dof + 1] = -par[P_DAMP] * L * L * y[nq + a.pend_dof + 1]
 
 
-@jit
+@jit(nrt=False)
 def gravity_and_frame(y, a, ydot):
     """Gravity into ``xfrc_applied`` (after every other load), and the ``com_relative`` frame.
 
@@ -450,10 +455,10 @@ def gravity_and_frame(y, a, ydot):
     ydot[o_f + 5] = azz
 
 
-@jit
+@jit(nrt=False)
 def finish(y, a, ydot):
-    """``qpos' = qvel`` (quaternion: ``q (x) (0, w) / 2`` at the unit quaternion), ``qvel' = qacc``."""
-    qpos, qacc = a.qpos, a.qacc
+    """``qpos' = qvel`` (quaternion: ``q (x) (0, w) / 2`` at the unit quaternion), ``qvel' = qacc_smooth``."""
+    qpos, qacc = a.qpos, a.qacc_smooth
     nq, nv = qpos.shape[0], a.qvel.shape[0]
     for i in range(3):
         ydot[i] = y[nq + i]
@@ -474,13 +479,17 @@ def reference_rhs(t: float, y: np.ndarray, a: VarMassArgs, ydot: np.ndarray) -> 
     m, d = a._model, a._data
     mdot_sc = mass_rates.py_func(y, a, ydot)
     load_state.py_func(y, a)
-    mujoco.mj_fwdPosition(m, d)
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    mujoco.mj_makeM(m, d)
+    mujoco.mj_factorM(m, d)
     apply_loads.py_func(y, a)
     mass_rate_load.py_func(y, a, mdot_sc)
     gravity_and_frame.py_func(y, a, ydot)
-    mujoco.mj_fwdVelocity(m, d)
+    mujoco.mj_comVel(m, d)
+    mujoco.mj_passive(m, d)
+    mujoco.mj_rne(m, d, 0, d.qfrc_bias)
     mujoco.mj_fwdAcceleration(m, d)
-    mujoco.mj_fwdConstraint(m, d)
     finish.py_func(y, a, ydot)
 
 
@@ -495,23 +504,27 @@ def reference_post_step(y: np.ndarray, a: VarMassArgs) -> int:
 
 if capi.AVAILABLE:
 
-    @jit
+    @jit(nrt=False)
     def compiled_rhs(t, y, a, ydot):
         """:func:`reference_rhs` compiled, MuJoCo's C API in between the same pieces."""
         m = capi.as_voidptr(a.m_addr)
         d = capi.as_voidptr(a.d_addr)
         mdot_sc = mass_rates(y, a, ydot)
         load_state(y, a)
-        capi.mj_fwdPosition(m, d)
+        capi.mj_kinematics(m, d)
+        capi.mj_comPos(m, d)
+        capi.mj_makeM(m, d)
+        capi.mj_factorM(m, d)
         apply_loads(y, a)
         mass_rate_load(y, a, mdot_sc)
         gravity_and_frame(y, a, ydot)
-        capi.mj_fwdVelocity(m, d)
+        capi.mj_comVel(m, d)
+        capi.mj_passive(m, d)
+        capi.mj_rne(m, d, 0, capi.as_voidptr(a.qfrc_bias.ctypes.data))
         capi.mj_fwdAcceleration(m, d)
-        capi.mj_fwdConstraint(m, d)
         finish(y, a, ydot)
 
-    compiled_post_step = jit(reference_post_step)
+    compiled_post_step = jit(nrt=False)(reference_post_step)
 else:  # pragma: no cover - without numba
     compiled_rhs = compiled_post_step = None
 
@@ -564,6 +577,7 @@ class VarMassMujoco:
         self.mu = float(mu)
         self.com_relative = frame == "com_relative"
         self.model = varmass_model(sc)
+        check_smooth_only(self.model)
         m = self.model
         self.hub_id = m.body(HUB_BODY).id
         mass_bodies = []
@@ -640,7 +654,7 @@ class VarMassMujoco:
         m = self.model
         d = mujoco.MjData(m)
         a = VarMassArgs(
-            capi.model_address(m), capi.data_address(d), d.qpos, d.qvel, d.qacc, d.xpos, d.xipos, d.xmat,
+            capi.model_address(m), capi.data_address(d), d.qpos, d.qvel, d.qacc_smooth, d.qfrc_bias, d.xpos, d.xipos, d.xmat,
             d.xfrc_applied, d.qfrc_applied, m.body_mass, m.body_inertia, m.body_subtreemass,
             np.ascontiguousarray(m.body_parentid, dtype=np.int64), m.body_ipos, self.par, self._P, self._smd_axis,
             self.mass_body, int(self.hub_id), int(self.pend_qpos), int(self.pend_dof), self.smd_qpos, self.smd_dof,
