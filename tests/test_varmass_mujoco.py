@@ -172,12 +172,14 @@ def test_outputs_are_the_bsm_quantities():
 # ------------------------------------------------------------------------------ mass budget
 
 
-@pytest.mark.parametrize("lag", [False, True])
-def test_mass_budget_identical_to_bsm(lag):
+@pytest.mark.parametrize("lag, use_thruster", [(False, True), (True, True), (False, False)])
+def test_mass_budget_identical_to_bsm(lag, use_thruster):
     """Every mass state is bit-identical to the BSM's (the same depletion law, the same
-    arithmetic, the same RK4) and the total mass is the initial mass minus the integral of the
-    flow (one missing first stage, mdot dt / 6, with the lag) to 1e-10 kg."""
-    sc = series_spacecraft()
+    arithmetic, the same RK4), with the thrust or the series' leak variant, and the total mass
+    is the initial mass minus the integral of the flow (one missing first stage, mdot dt / 6,
+    with the lag) to 1e-10 kg; the leak variant's attitude and slosh agree to round-off
+    (bounds as test_burn_agrees_with_bsm_uniform_gravity)."""
+    sc = series_spacecraft(use_thruster=use_thruster)
     bsm, mj = _pair(sc, MU_EARTH, first_stage_zero_flow=lag, gravity="uniform", frame="com_relative")
     state = series_initial_state(MU_EARTH)
     n = 200
@@ -187,6 +189,9 @@ def test_mass_budget_identical_to_bsm(lag):
     used = sc.mass_flow * (t - (DT / 6.0 if lag else 0.0) * (t > 0))
     total = np.array([mj.total_mass(y) for y in s_m])
     assert np.abs(total - (sc.wet_mass - used)).max() < 1e-10
+    if not use_thruster:
+        d = _max_diff(mj, bsm, s_m, s_b)
+        assert d["sigma"] < 5e-13 and d["omega"] < 1e-13 and d["slosh"] < 1e-12
 
 
 # ------------------------------------------------------------------- no flow: conservation
