@@ -91,6 +91,14 @@ BY_MODULE = {
     "test_flex_panels": "physics",
     "test_gravity_options": "physics",
     "test_floors": "physics",
+    "test_integrator_step": "engine",
+    "test_integrator_tableaus": "engine",
+    "test_integrator_adaptive": "physics",
+    "test_kernel_codegen": "engine",
+    "test_workspace": "engine",
+    "test_varmass_bsm": "physics",
+    "test_varmass_mujoco": "physics",
+    "test_pareto": "physics",
 }
 
 _CATEGORY = pytest.StashKey[dict]()  # nodeid -> category
