@@ -36,12 +36,10 @@ keeps each group on as few workers as the balance allows.
 from __future__ import annotations
 
 import importlib
-import logging
 import math
 import os
 import statistics
 import time
-import uuid
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any, Callable
@@ -57,6 +55,7 @@ from ..runner import plan as plan_run
 from ..scenarios.common import CheckFailed, ScenarioResult, require, require_true, summary_header
 from ..scenarios.parameters import Param, validate
 from ..timing import machine_description
+from . import tasks
 
 ENGINES = ("bsm", "mujoco")
 FIXED_SCHEMES = ("euler", "rk2", "rk4")
@@ -493,86 +492,9 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
 
 # ----------------------------------------------------------------------------- execution
 def assign_workers(specs: list[dict[str, Any]], workers: list[str]) -> list[str]:
-    """A worker for each task, keeping each kernel group on as few processes as the balance
-    allows (a process compiles the loop once per group it runs).
-
-    A group costs its tasks plus one compile; a group above the fair share is split into
-    as many parts (largest task first onto the lightest part); the parts go largest first
-    onto the least-loaded worker.
-    """
-    groups: dict[str, list[int]] = {}
-    for i, s in enumerate(specs):
-        groups.setdefault(s["group"], []).append(i)
-    cost = [s["cost_estimate_s"] for s in specs]
-    compile_s = {g: specs[idx[0]]["compile_estimate_s"] for g, idx in groups.items()}
-    share = (sum(cost) + sum(compile_s.values())) / len(workers)
-    parts: list[tuple[float, list[int]]] = []
-    for g, idx in groups.items():
-        k = min(len(idx), max(1, math.ceil((sum(cost[i] for i in idx) + compile_s[g]) / share - 1e-9)))
-        split: list[list[int]] = [[] for _ in range(k)]
-        loads = [compile_s[g]] * k
-        for i in sorted(idx, key=lambda i: -cost[i]):
-            j = loads.index(min(loads))
-            split[j].append(i)
-            loads[j] += cost[i]
-        parts.extend((load, part) for load, part in zip(loads, split) if part)
-    parts.sort(key=lambda x: -x[0])
-    load = {w: 0.0 for w in workers}
-    out = [""] * len(specs)
-    for part_cost, part in parts:
-        w = min(workers, key=lambda w: load[w])
-        load[w] += part_cost
-        for i in part:
-            out[i] = w
-    return out
-
-
-def _run_in_process(specs) -> tuple[list[dict[str, Any]], dict[str, Any]]:
-    start = time.perf_counter()
-    results = [run_task(s) for s in specs]
-    return results, {"sweep_wall_s": time.perf_counter() - start, "startup_s": 0.0, "teardown_s": 0.0, "workers": 0,
-                     "mode": "in_process"}
-
-
-def _run_dask(specs, n_workers: int, scheduler: str | None, name: str) -> tuple[list[dict[str, Any]], dict[str, Any]]:
-    try:
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ImportError("the study's workers need dask.distributed: pip install 'dask[distributed]' "
-                          "(or n_workers=0 to run in this process)") from exc
-    start = time.perf_counter()
-    import dask  # noqa: PLC0415
-
-    cluster = None
-    if scheduler is None:
-        # work stealing would move tasks off the worker that has their group compiled
-        with dask.config.set({"distributed.scheduler.work-stealing": False}):
-            cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
-        client = Client(cluster)
-    else:
-        client = Client(scheduler)
-    try:
-        if cluster is not None:
-            client.wait_for_workers(n_workers)
-        startup = time.perf_counter() - start
-        addresses = sorted(client.scheduler_info()["workers"])
-        if not addresses:
-            raise RuntimeError(f"the dask scheduler {scheduler!r} has no workers")
-        t0 = time.perf_counter()
-        tag = uuid.uuid4().hex[:8]
-        futures = [client.submit(run_task, s, key=f"{name}-{s['engine']}-{s['role']}-{s['key']}-{tag}", pure=False,
-                                 priority=len(specs) - i, workers=[w], allow_other_workers=True)
-                   for i, (s, w) in enumerate(zip(specs, assign_workers(specs, addresses)))]
-        results = [res for _, res in as_completed(futures, with_results=True)]
-        wall = time.perf_counter() - t0
-    finally:
-        t_close = time.perf_counter()
-        client.close()
-        if cluster is not None:
-            cluster.close()
-    return results, {"sweep_wall_s": wall, "startup_s": startup, "teardown_s": time.perf_counter() - t_close,
-                     "workers": len(addresses), "mode": "local_cluster" if scheduler is None else "scheduler"}
+    """A worker for each task, each (engine, scheme, weights) group on as few processes as
+    balance allows (:func:`.tasks.assign_workers`, the group's compile estimate)."""
+    return tasks.assign_workers(specs, workers, lambda s: s["group"], lambda s: s["compile_estimate_s"])
 
 
 def execute(study: Study, p: dict[str, Any], n_workers: int | None = None,
@@ -581,10 +503,10 @@ def execute(study: Study, p: dict[str, Any], n_workers: int | None = None,
     and no ``scheduler``: in this process)."""
     n_workers = p["n_workers"] if n_workers is None else n_workers
     specs = plan(study, p)
-    if scheduler is None and n_workers == 0:
-        results, info = _run_in_process(specs)
-    else:
-        results, info = _run_dask(specs, n_workers, scheduler, study.name)
+    results: list[dict[str, Any]] = []
+    info = tasks.run_tasks(run_task, specs, n_workers, scheduler, results.append, assign=assign_workers,
+                           key_of=lambda s: f"{study.name}-{s['engine']}-{s['role']}-{s['key']}", what="study")
+    info["sweep_wall_s"] = info.pop("wall_s")
     info.update(_cost_breakdown(results))
     return results, info
 

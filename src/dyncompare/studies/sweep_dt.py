@@ -28,12 +28,10 @@ the balance allows.
 
 from __future__ import annotations
 
-import logging
 import math
 import os
 import statistics
 import time
-import uuid
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +49,7 @@ from ..scenarios import registry
 from ..scenarios.common import ScenarioResult, kepler_truth, orbit_elements, orbit_period, summary_header
 from ..scenarios.parameters import Param, steps_per, validate
 from ..timing import machine_description
+from . import tasks
 
 NAME = "sweepOrbitDt"
 #: folder (inside results_dir) holding one sub-folder per task
@@ -446,86 +445,16 @@ class _Collector:
 
 
 def assign_workers(specs: list[dict[str, Any]], workers: list[str]) -> list[str]:
-    """A worker for each task, so that each kernel group stays on as few processes as balance
-    allows (every process compiles the shared RK4 loop once per group it runs).
-
-    The tasks of a kernel group form one bundle costing its tasks plus one compile; a bundle
-    larger than the fair share (total / workers) is split into that many bundles (longest
-    task first onto the lightest). Bundles then go longest first onto the least-loaded
-    worker.
-    """
-    by_group: dict[str, list[int]] = {}
-    for i, s in enumerate(specs):
-        by_group.setdefault(s["kernel_group"], []).append(i)
-    cost = [s["cost_estimate_s"] for s in specs]
-    total = sum(cost) + _COMPILE_S * len(by_group)
-    share = total / len(workers)
-    bundles: list[tuple[float, list[int]]] = []
-    for idx in by_group.values():
-        group_cost = sum(cost[i] for i in idx) + _COMPILE_S
-        k = min(len(idx), max(1, math.ceil(group_cost / share - 1e-9)))
-        parts: list[list[int]] = [[] for _ in range(k)]
-        loads = [_COMPILE_S] * k
-        for i in sorted(idx, key=lambda i: -cost[i]):
-            j = loads.index(min(loads))
-            parts[j].append(i)
-            loads[j] += cost[i]
-        bundles.extend((load, part) for load, part in zip(loads, parts) if part)
-    bundles.sort(key=lambda b: -b[0])
-    load = {w: 0.0 for w in workers}
-    out = [""] * len(specs)
-    for b_cost, part in bundles:
-        w = min(workers, key=lambda w: load[w])
-        load[w] += b_cost
-        for i in part:
-            out[i] = w
-    return out
+    """A worker for each task, each kernel group on as few processes as balance allows
+    (:func:`.tasks.assign_workers`, one compile of :data:`_COMPILE_S` per group)."""
+    return tasks.assign_workers(specs, workers, lambda s: s["kernel_group"], lambda s: _COMPILE_S)
 
 
-def _run_in_process(specs, callback) -> dict[str, Any]:
-    start = time.perf_counter()
-    for spec in specs:
-        callback(run_task(spec))
-    return {"wall_time_s": time.perf_counter() - start, "startup_s": 0.0, "workers": 0, "mode": "in_process"}
-
-
-def _run_dask(specs, n_workers: int, scheduler: str | None, callback) -> dict[str, Any]:
-    try:
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ImportError("the sweep's workers need dask.distributed: pip install 'dask[distributed]' "
-                          "(or n_workers=0 to run in this process)") from exc
-    start = time.perf_counter()
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
-        client = Client(cluster)
-    else:
-        client = Client(scheduler)
-    try:
-        if cluster is not None:
-            client.wait_for_workers(n_workers)
-        startup = time.perf_counter() - start
-        addresses = sorted(client.scheduler_info()["workers"])
-        workers = len(addresses)
-        if workers == 0:
-            raise RuntimeError(f"the dask scheduler {scheduler!r} has no workers")
-        t0 = time.perf_counter()
-        tag = uuid.uuid4().hex[:8]
-        # placement is a preference (loose): a task still runs if its worker is gone
-        futures = [client.submit(run_task, s, key=f"{NAME}-{s['folder']}-{s['role']}-{tag}", pure=False,
-                                 priority=len(specs) - i, workers=[w], allow_other_workers=True)
-                   for i, (s, w) in enumerate(zip(specs, assign_workers(specs, addresses)))]
-        for _, res in as_completed(futures, with_results=True):
-            callback(res)
-        wall = time.perf_counter() - t0
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-    return {"wall_time_s": wall, "startup_s": startup, "workers": workers,
-            "mode": "local_cluster" if scheduler is None else "scheduler"}
+def _run(specs, n_workers: int, scheduler: str | None, callback) -> dict[str, Any]:
+    info = tasks.run_tasks(run_task, specs, n_workers, scheduler, callback, assign=assign_workers,
+                           key_of=lambda s: f"{NAME}-{s['folder']}-{s['role']}", what="sweep")
+    info["wall_time_s"] = info.pop("wall_s")
+    return info
 
 
 def execute(p: dict[str, Any], n_workers: int | None = None, scheduler: str | None = None,
@@ -539,10 +468,7 @@ def execute(p: dict[str, Any], n_workers: int | None = None, scheduler: str | No
     n_workers = p["n_workers"] if n_workers is None else n_workers
     specs = plan(p, trials)
     collector = _Collector(cases_dir)
-    if scheduler is None and n_workers == 0:
-        info = _run_in_process(specs, collector)
-    else:
-        info = _run_dask(specs, n_workers, scheduler, collector)
+    info = _run(specs, n_workers, scheduler, collector)
     if collector.pending:
         raise RuntimeError(f"results without their reference: {sorted(collector.pending)}")
     info["task_compute_s"] = float(sum(r["task_wall_s"] for r in collector.results.values())
