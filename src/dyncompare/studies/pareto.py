@@ -740,6 +740,7 @@ def summarize(study: Study, p: dict[str, Any], results: list[dict[str, Any]], in
                           "rhs_evaluations": refs[engine]["rhs_evaluations"], "wall_s": refs[engine]["wall_s"]},
             "reference_floor_attitude_rad": floors[engine],
             "reference_floor_position_m": pos_floors[engine],
+            "floor_margin": FLOOR_MARGIN,
             "frontier_attitude": _frontier_block(main, "attitude_error_rad") if main else None,
             "frontier_position": _frontier_block(main, "position_error_m") if main else None,
             "frontier_attitude_by_evaluations": _frontier_block(main, "attitude_error_rad", "rhs_evaluations")

@@ -286,9 +286,8 @@ def orders_table(summary: dict[str, Any]) -> str:
 
 
 def _near_floor(summary, engine, err) -> bool:
-    from .pareto import FLOOR_MARGIN
-
-    return err is not None and err <= FLOOR_MARGIN * summary["engines"][engine]["reference_floor_attitude_rad"]
+    e = summary["engines"][engine]
+    return err is not None and err <= e["floor_margin"] * e["reference_floor_attitude_rad"]
 
 
 def _err_cell(summary, engine, err) -> str:
@@ -297,7 +296,7 @@ def _err_cell(summary, engine, err) -> str:
 
 def variants_table(summary: dict[str, Any]) -> str:
     """Each adaptive point with Basilisk's semantics and the two alternatives; errors within
-    ``FLOOR_MARGIN`` x the reference floor are marked (their ratios measure the reference)."""
+    the study's floor margin x the reference floor are marked (their ratios measure the reference)."""
     from ..reporting import markdown_table
 
     rows = []
