@@ -95,6 +95,7 @@ BY_MODULE = {
     "test_integrator_tableaus": "engine",
     "test_integrator_adaptive": "physics",
     "test_kernel_codegen": "engine",
+    "test_loop_cache": "engine",
     "test_workspace": "engine",
     "test_varmass_bsm": "physics",
     "test_varmass_mujoco": "physics",

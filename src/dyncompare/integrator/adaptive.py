@@ -53,6 +53,7 @@ from .driver import (
     non_finite_message,
     run_in_chunks,
 )
+from .loop_cache import cached_loop
 from .step import step_functions
 from .tableau import ButcherTableau, scheme as _scheme
 
@@ -333,9 +334,11 @@ def propagate_adaptive(
     p = float(tab.error_order)
     h_min = MIN_STEP_FRACTION * macro_h
     guard = None
+    cached = None
     if compiled:
         loop = _adaptive_loop
         pre = no_input if pre_step is None else pre_step
+        cached = cached_loop(_adaptive_loop, tab, tab.weights(bool(extrapolate)), False, rhs, pre, post_step)
     else:
         loop = _adaptive_loop.py_func
         pre = no_input.py_func if pre_step is None else pre_step
@@ -347,9 +350,10 @@ def propagate_adaptive(
         state["got"] = 1
 
     def run(k_start: int, k_stop: int) -> int:
-        status, state["kind"], state["got"], done = loop(
-            step, rhs, pre, post_step, tab.stages, p, t0, y, macro_h, k_start, k_stop, record_every, args,
-            rel_tol, abs_tol, bounds, h_min, records, state["got"], work, sol, diff, counts, fail)
+        rest = (tab.stages, p, t0, y, macro_h, k_start, k_stop, record_every, args, rel_tol, abs_tol, bounds, h_min,
+                records, state["got"], work, sol, diff, counts, fail)
+        status, state["kind"], state["got"], done = (cached(*rest) if cached is not None
+                                                     else loop(step, rhs, pre, post_step, *rest))
         state["total"] += done
         return status
 

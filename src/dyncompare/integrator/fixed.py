@@ -15,6 +15,7 @@ import numpy as np
 
 from ..jit import jit
 from .driver import ArithmeticGuard, PropagationError, no_input, non_finite_message, run_in_chunks
+from .loop_cache import cached_loop
 from .step import step_functions
 from .tableau import RK4, ButcherTableau, scheme as _scheme
 
@@ -123,9 +124,11 @@ def propagate_fixed_step(
     work = np.empty((tab.stages + 1, y.size))
     step = step_functions(tab, tab.weights()[:1], compiled, in_place=True)  # b: the propagated solution
     guard = None
+    cached = None
     if compiled:
         loop = _fixed_loop
         pre = no_input if pre_step is None else pre_step
+        cached = cached_loop(_fixed_loop, tab, tab.weights()[:1], True, rhs, pre, post_step)
     else:
         loop = _fixed_loop.py_func
         pre = no_input.py_func if pre_step is None else pre_step
@@ -138,8 +141,8 @@ def propagate_fixed_step(
     state = {"got": got, "total": 0}
 
     def run(k_start: int, k_stop: int) -> int:
-        status, state["got"], done = loop(step, rhs, pre, post_step, t0, y, h, k_start, k_stop, record_every, args,
-                                          records, state["got"], work)
+        rest = (t0, y, h, k_start, k_stop, record_every, args, records, state["got"], work)
+        status, state["got"], done = cached(*rest) if cached is not None else loop(step, rhs, pre, post_step, *rest)
         state["total"] += done
         return status
 
