@@ -1,6 +1,15 @@
-"""Comparison metrics between trajectories (SI units)."""
+"""Comparison metrics between trajectories (SI units).
+
+Per-sample differences of arrays (:func:`position_difference`, :func:`attitude_difference`,
+:func:`vector_difference`), the orbital-energy drift, and their maxima between two
+trajectories by quantity name (:data:`DIFFERENCES`, :func:`max_difference`,
+:func:`max_differences`): the numbers every scenario summary reports as
+``cross_engine_<quantity>_max_<unit>`` or ``<a>_vs_<b>_max_<unit>``.
+"""
 
 from __future__ import annotations
+
+from typing import Callable, Iterable
 
 import numpy as np
 
@@ -27,3 +36,28 @@ def energy_drift(mu: float, r_N: np.ndarray, v_N: np.ndarray) -> float:
     """``max |E - E0| / |E0|`` of the specific orbital energy over the samples [-]."""
     E = specific_energy(mu, r_N, v_N)
     return float(np.max(np.abs(E - E[0])) / abs(E[0]))
+
+
+#: quantity -> (unit of its JSON key, difference of two trajectories on the same grid: an
+#: array whose maximum is the reported number)
+DIFFERENCES: dict[str, tuple[str, Callable]] = {
+    "attitude": ("rad", lambda a, b: attitude_difference(a.sigma_BN, b.sigma_BN)),  # hub principal angle
+    "rate": ("radps", lambda a, b: vector_difference(a.omega_BN_B, b.omega_BN_B)),  # norm, B axes
+    "position": ("m", lambda a, b: position_difference(a.r_CN_N, b.r_CN_N)),  # system CoM
+    "wheel_speed": ("radps", lambda a, b: vector_difference(a.wheel_speeds, b.wheel_speeds)),  # norm over wheels
+    "panel_theta": ("rad", lambda a, b: np.abs(a.panel_theta - b.panel_theta)),  # largest of any panel
+    # Basilisk's panelAngleErrorMax: the norm over the panels per sample
+    "panel_angle_error": ("rad", lambda a, b: vector_difference(a.panel_theta, b.panel_theta)),
+    "joint_theta": ("rad", lambda a, b: np.abs(a.extras["chain_theta"] - b.extras["chain_theta"])),  # any joint
+}
+
+
+def max_difference(a, b, quantity: str) -> float:
+    """Largest difference of ``quantity`` (a key of :data:`DIFFERENCES`) between two
+    trajectories over their samples, in the quantity's unit."""
+    return float(DIFFERENCES[quantity][1](a, b).max())
+
+
+def max_differences(a, b, quantities: Iterable[str], prefix: str = "cross_engine_") -> dict[str, float]:
+    """``{f"{prefix}{quantity}_max_{unit}": max_difference}`` for each of ``quantities``, in order."""
+    return {f"{prefix}{q}_max_{DIFFERENCES[q][0]}": max_difference(a, b, q) for q in quantities}

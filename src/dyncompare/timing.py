@@ -3,7 +3,8 @@
 For each case the models are built first (setup, not timed); then one discarded warm-up
 run per engine, then ``trials`` measured runs interleaved (B, M, B, M, ...) so that drift
 of the machine hits both engines alike, timed with ``time.perf_counter`` around the
-propagation alone with recorders off; the median is reported.
+propagation alone with recorders off; the median is reported. How the cost grows with the
+size of the model is summarized by an affine fit (:func:`fit_affine`).
 """
 
 from __future__ import annotations
@@ -15,6 +16,8 @@ import platform
 import statistics
 import time
 from typing import Callable
+
+import numpy as np
 
 from .io import environment_versions
 
@@ -59,6 +62,18 @@ def runtime_csv(first_header: str, rows: list[tuple[str, float, float]]) -> str:
     for case, bsm_s, mj_s in rows:
         writer.writerow([case, f"{bsm_s:.4f}", f"{mj_s:.4f}", f"{bsm_s / mj_s:.2f}"])
     return buf.getvalue()
+
+
+def fit_affine(n, cost, per: str = "per_panel_s") -> dict[str, float]:
+    """Least-squares ``cost = a + b n`` over every point: ``{"fixed_s": a, per: b, "r2":
+    coefficient of determination}`` (costs per step [s]; ``n`` the number of panels, segments, ...)."""
+    n = np.asarray(n, float)
+    cost = np.asarray(cost, float)
+    b, a = np.polyfit(n, cost, 1)
+    resid = cost - (a + b * n)
+    total = float(np.sum((cost - cost.mean()) ** 2))
+    r2 = 1.0 - float(np.sum(resid**2)) / total if total > 0 else 1.0
+    return {"fixed_s": float(a), per: float(b), "r2": r2}
 
 
 def cpu_model() -> str:

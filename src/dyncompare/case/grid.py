@@ -96,6 +96,12 @@ class TimeGrid:
         every = 0 if record_dt is None else steps_per(record_name, record_dt, dt)
         return cls(float(dt), n, every, horizon_name, record_name)
 
+    @classmethod
+    def covering(cls, dt: float, window: float, *, horizon_name: str = "tf") -> "TimeGrid":
+        """Every step recorded, the first step count whose end ``n_steps * h`` reaches ``window``
+        [s] (``h`` = :func:`tick_step` (dt), whole nanoseconds), so that no run ends short of it."""
+        return cls(dt, max(1, math.ceil(window / tick_step(dt) - 1e-9)), 1, horizon_name)
+
     @property
     def h(self) -> float:
         """The integrator step [s] (Basilisk's nanosecond convention)."""

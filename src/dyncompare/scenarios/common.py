@@ -5,6 +5,7 @@ declares ``PARAMETERS`` and writes ``cases``, ``summarize``, ``figures`` and ``c
 
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -187,9 +188,26 @@ def bench_case(name: str, regime: str | None, case: Case, trials: int) -> dict[s
             "bsm_s": med["bsm"], "mujoco_s": med["mujoco"]}
 
 
+def timed_cases(module, p: dict[str, Any], cases: dict[str, Case]) -> list[tuple[str, str, Case]]:
+    """``[(label, runtime-table row, case)]`` of a scenario's timed cases: ``module.timed(p)``
+    (label -> row) and ``module.timed_case(p, label)`` where the module has them (timed cases
+    that depend on the parameters, e.g. one per segment count), else ``module.TIMED`` (label
+    -> row of the parameters) and ``cases[label]``."""
+    if hasattr(module, "timed"):
+        return [(label, row, module.timed_case(p, label)) for label, row in module.timed(p).items()]
+    return [(label, row(p), cases[label]) for label, row in module.TIMED.items()]
+
+
 def bench(module, regime: str | None = None, trials: int = 5, **params: Any) -> dict[str, Any]:
     """Median propagation times of both engines on one timed case of a scenario module
-    (``module.TIMED``: case label -> runtime-table row; ``regime`` picks the case)."""
+    (``module.TIMED``: case label -> runtime-table row; ``regime`` picks the case). A module
+    whose timed cases depend on the parameters (``module.timed``) always needs ``regime``."""
+    if hasattr(module, "timed"):
+        p = module.validate_parameters(**params)
+        labels = module.timed(p)
+        if regime not in labels:
+            raise ValueError(f"{module.NAME} needs --regime {' or '.join(labels)}, got {regime!r}")
+        return bench_case(module.NAME, regime, module.timed_case(p, regime), trials)
     timed = module.TIMED
     if len(timed) == 1:
         if regime is not None:
@@ -214,8 +232,9 @@ def experiment_cases(module, p: dict[str, Any], cases: dict[str, Case]) -> dict[
 def run(module, show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None,
         **params: Any) -> ScenarioResult:
     """Run a scenario module: parameters -> ``module.cases`` -> every case on its engines ->
-    ``module.summarize`` -> ``module.figures``; the runtime protocol on ``module.TIMED``
-    with timing; the files written together (all or nothing).
+    ``module.summarize`` -> ``module.figures``; with timing the runtime protocol on the
+    timed cases (:func:`timed_cases`), whose rows ``module.summarize`` receives as ``timing``
+    when it takes that keyword; the files written together (all or nothing).
 
     Parameters
     ----------
@@ -239,12 +258,13 @@ def run(module, show_plots: bool = False, save_json: bool = False, save_timing: 
     trajectories = {label: run_case(case) for label, case in cases.items()}
     result = ScenarioResult(p, trajectories, experiments={label: run_case(case) for label, case in extra.items()})
     runs = {**trajectories, **result.experiments}
-    result.summary = {**summary_header(module.NAME, p), **module.summarize(p, {**cases, **extra}, runs)}
-    result.figures = module.figures(p, runs, result.summary)
     timing = None
     if p["save_timing"]:
-        timing = [(row(p), bench_case(module.NAME, label, cases[label], p["timing_trials"]))
-                  for label, row in module.TIMED.items()]
+        timing = [(row, bench_case(module.NAME, label, case, p["timing_trials"]))
+                  for label, row, case in timed_cases(module, p, cases)]
+    with_timing = {"timing": timing} if "timing" in inspect.signature(module.summarize).parameters else {}
+    result.summary = {**summary_header(module.NAME, p), **module.summarize(p, {**cases, **extra}, runs, **with_timing)}
+    result.figures = module.figures(p, runs, result.summary)
     return finish_run(module.NAME, result, save_json, show_plots, timing, module.TIMING_HEADER)
 
 

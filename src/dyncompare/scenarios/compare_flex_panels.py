@@ -27,25 +27,22 @@ the validation chapter compare the same cases against Basilisk.
 from __future__ import annotations
 
 import math
-import numbers
 from typing import Any
 
 import numpy as np
 
-from .. import metrics
-from ..case import Case, InitialState, TimeGrid, tick_step
-from ..runner import run_case
-from ..spacecraft import Hub, Spacecraft
-from ..spacecraft.chain import HingedChain
+from .. import metrics, timing as runtime
+from ..case import Case, InitialState, TimeGrid
 from ..spacecraft.description import check_inertia
 from . import common
-from .common import ScenarioResult, bench_case, require, require_true, summary_header
-from .parameters import Param, common_parameters, validate
-from .spacecraft_models import panel_layout_parameter, panel_root_dcm
+from .common import require, require_true
+from .parameters import Param, common_parameters, validate, whole_counts
+from .spacecraft_models import CHAIN_ARRAY_PARAMETERS, CHAIN_NAMES, array_chains as chains  # noqa: F401
+from .spacecraft_models import chain_natural_period as natural_period, chain_spacecraft as spacecraft
+from .spacecraft_models import panel_layout_parameter
 
 NAME = "scenarioCompareFlexPanels"
 DEFAULT_N = (1, 2, 4, 8, 16, 32)
-CHAIN_NAMES = ("array_px", "array_mx")  # order: chain hinged at +x, chain hinged at -x
 #: our BSM against our MuJoCo, hub attitude over the window, every N [rad]
 ATTITUDE_BOUND_RAD = 1e-12
 #: steps per natural period of one segment in the step rule dt(N) = min(dt, T_n / PERIOD_STEPS)
@@ -66,42 +63,13 @@ TIMING_HEADER = "Segments per array"
 
 PARAMETERS: list[Param] = (
     [q for q in common_parameters(dt=0.01, record_dt=0.01) if q.name not in ("dt", "record_dt")]
-    + [
-        Param("dt", 0.01, "s", "largest step: dt(N) = min(dt, T_n(N)/200)", low=0.0, low_open=True),
-        Param("n_segments_list", list(DEFAULT_N), "-", "segments per array, one case each", kind="list", low=1.0),
-        Param("hub_mass", 600.0, "kg", "hub mass (CoM at B)", low=0.0, low_open=True),
-        Param("hub_inertia", [400.0, 380.0, 360.0], "kg m^2", "hub principal inertia about its CoM", kind="list",
-              length=3, low=0.0, low_open=True),
-        Param("array_mass", 60.0, "kg", "mass of each array (segment mass array_mass / N)", low=0.0, low_open=True),
-        Param("array_length", 3.0, "m", "length of each array (segment half-length array_length / 2N)", low=0.0,
-              low_open=True),
-        Param("hinge_x", 0.8, "m", "root hinges at (+hinge_x, 0, 0) and (-hinge_x, 0, 0)", low=0.0),
-        Param("panel_k", 600.0, "N m/rad", "stiffness of every joint", low=0.0, low_open=True),
-        Param("panel_c", 5.0, "N m s/rad", "damping of every joint", low=0.0),
-        Param("theta0_deg", 8.0, "deg", "initial angle of each root joint (the others 0, all rates 0)", low=-90.0,
-              high=90.0),
-        Param("omega0_B", [0.010, -0.020, 0.015], "rad/s", "initial hub rate (attitude identity)", kind="list",
-              length=3),
-        Param("window_s", 8.0, "s", "accuracy window, every step recorded", low=0.0, low_open=True),
-        Param("timing_steps", 600, "-", "RK4 steps per timed run (cost per step)", kind="int", low=1),
-        panel_layout_parameter("toward_minus_x"),
-    ]
+    + [Param("dt", 0.01, "s", "largest step: dt(N) = min(dt, T_n(N)/200)", low=0.0, low_open=True),
+       Param("n_segments_list", list(DEFAULT_N), "-", "segments per array, one case each", kind="list", low=1.0)]
+    + CHAIN_ARRAY_PARAMETERS
+    + [Param("window_s", 8.0, "s", "accuracy window, every step recorded", low=0.0, low_open=True),
+       Param("timing_steps", 600, "-", "RK4 steps per timed run (cost per step)", kind="int", low=1),
+       panel_layout_parameter("toward_minus_x")]
 )
-
-
-def _segment_counts(value) -> list[int]:
-    bad = ValueError(f"parameter 'n_segments_list' = {value!r} is invalid: expected a non-empty list of distinct "
-                     "whole numbers >= 1")
-    if not isinstance(value, (list, tuple)) or not value:
-        raise bad
-    out = []
-    for v in value:
-        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not float(v).is_integer() or v < 1:
-            raise bad
-        out.append(int(v))
-    if len(set(out)) != len(out):
-        raise bad
-    return out
 
 
 def validate_parameters(**params: Any) -> dict[str, Any]:
@@ -111,14 +79,13 @@ def validate_parameters(**params: Any) -> dict[str, Any]:
     spacecraft floats free at the origin.
     """
     p = validate(PARAMETERS, dict(params), _check)
-    p["n_segments_list"] = _segment_counts(p["n_segments_list"])
+    p["n_segments_list"] = whole_counts("n_segments_list", p["n_segments_list"])
     return p
 
 
 def _check(p: dict[str, Any]) -> None:
     check_inertia("hub_inertia", p["hub_inertia"])
-    counts = _segment_counts(p["n_segments_list"])
-    for n in counts:
+    for n in whole_counts("n_segments_list", p["n_segments_list"]):
         dt = step(p, n)
         if not dt >= MIN_STEP_S:
             culprit = "dt" if p["dt"] < MIN_STEP_S else "panel_k"
@@ -129,46 +96,15 @@ def _check(p: dict[str, Any]) -> None:
             )
 
 
-# ------------------------------------------------------------------ the model
-
-
-def chains(p: dict[str, Any], n: int) -> tuple[HingedChain, HingedChain]:
-    """The two arrays with ``n`` segments each (root joints at ``theta0_deg``, the rest 0)."""
-    theta0 = np.zeros(n)
-    theta0[0] = math.radians(p["theta0_deg"])  # = deg * (pi/180), Basilisk's conversion
-    return tuple(
-        HingedChain.from_array(name, n, p["array_mass"], p["array_length"], p["panel_k"], p["panel_c"],
-                               (x, 0.0, 0.0), panel_root_dcm(x, p["panel_layout"]), theta0=theta0)
-        for name, x in zip(CHAIN_NAMES, (p["hinge_x"], -p["hinge_x"]))
-    )
-
-
-def natural_period(p: dict[str, Any], n: int) -> float:
-    """``T_n = 2 pi sqrt((I_bar + m d^2) / k)`` of one segment on one joint [s]."""
-    return HingedChain.from_array("a", n, p["array_mass"], p["array_length"], p["panel_k"], p["panel_c"]).natural_period()
-
-
 def step(p: dict[str, Any], n: int) -> float:
     """The step rule ``dt(N) = min(dt, T_n / 200)`` [s] (before Basilisk's nanosecond rounding)."""
     return min(p["dt"], natural_period(p, n) / PERIOD_STEPS)
 
 
-def window_steps(p: dict[str, Any], n: int) -> int:
-    """Steps covering the window: the first count whose end ``n_steps * h`` reaches
-    ``window_s`` (``h`` the step in whole nanoseconds), so no run ends short of it."""
-    h = tick_step(step(p, n))
-    return max(1, math.ceil(p["window_s"] / h - 1e-9))
-
-
-def spacecraft(p: dict[str, Any], n: int) -> Spacecraft:
-    """Hub (CoM at B) and the two ``n``-segment arrays."""
-    return Spacecraft(Hub(p["hub_mass"], np.diag(p["hub_inertia"])), chains=chains(p, n))
-
-
 def case(p: dict[str, Any], n: int, engines=("bsm", "mujoco")) -> Case:
     """The accuracy case with ``n`` segments per array: the window at ``dt(N)``, every step
     recorded, the system CoM at rest at the origin, attitude identity, ``omega0_B``."""
-    grid = TimeGrid(step(p, n), window_steps(p, n), 1, horizon_name="window_s")
+    grid = TimeGrid.covering(step(p, n), p["window_s"], horizon_name="window_s")
     init = InitialState(np.zeros(3), np.zeros(3), omega_BN_B=p["omega0_B"])
     return Case(spacecraft(p, n), init, grid, engines=engines, name=f"{n} segments per array")
 
@@ -178,20 +114,15 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
     return {case_label(n): case(p, n) for n in p["n_segments_list"]}
 
 
-def timing_case(c: Case, steps: int) -> Case:
-    """A case's first ``steps`` steps, recorders off (the runtime protocol)."""
-    return c.with_grid(n_steps=steps, record_every=0)
+def timed(p: dict[str, Any]) -> dict[str, str]:
+    """Case label -> runtime-table row (the segment count) for the parameters' list."""
+    return {case_label(n): str(n) for n in p["n_segments_list"]}
 
 
 def timed_case(p: dict[str, Any], label: str) -> Case:
     """The timed case of ``label`` (``"N=<n>"``): its first ``timing_steps`` steps, recorders
-    off (what ``dyncompare bench-basilisk`` times)."""
-    return timing_case(case(p, int(label.split("=", 1)[1])), p["timing_steps"])
-
-
-def timed(p: dict[str, Any]) -> dict[str, Any]:
-    """Case label -> runtime-table row (the segment count) for the parameters' list."""
-    return {case_label(n): str(n) for n in p["n_segments_list"]}
+    off (the runtime protocol; what ``dyncompare bench-basilisk`` times)."""
+    return case(p, int(label.split("=", 1)[1])).with_grid(n_steps=p["timing_steps"], record_every=0)
 
 
 def dof(n: int) -> int:
@@ -200,59 +131,30 @@ def dof(n: int) -> int:
     return 6 + 4 * n
 
 
-# ------------------------------------------------------------------ timing
-
-
-def measure_costs(p: dict[str, Any], cs: dict[str, Case]) -> list[tuple[str, dict[str, Any]]]:
-    """The runtime protocol on ``timing_steps`` steps of every case: ``[(row, bench)]``
-    (``bench``: :func:`~dyncompare.scenarios.common.bench_case`, total seconds)."""
-    rows = timed(p)
-    return [(rows[label], bench_case(NAME, label, timing_case(c, p["timing_steps"]), p["timing_trials"]))
-            for label, c in cs.items()]
-
-
 def fit_affine(n, cost) -> dict[str, float] | None:
-    """Least-squares ``cost = a + b N``: ``{"fixed_s": a, "per_segment_s": b, "r2"}`` (costs
-    per step [s]); None with fewer than two segment counts."""
-    from ..studies.scaling import fit_affine as fit  # noqa: PLC0415
-
-    if len(set(n)) < 2:
-        return None
-    f = fit(n, cost)
-    return {"fixed_s": f["fixed_s"], "per_segment_s": f["per_panel_s"], "r2": f["r2"]}
-
-
-# ------------------------------------------------------------------ summary, figures, checks
+    """:func:`dyncompare.timing.fit_affine` per segment (``per_segment_s``); None with fewer
+    than two segment counts."""
+    return runtime.fit_affine(n, cost, per="per_segment_s") if len(set(n)) >= 2 else None
 
 
 def row(n: int, c: Case, bsm, mj) -> dict[str, Any]:
     """One row of the summary: the case's grid and the cross-engine maxima over the window."""
-    n_j = 2 * n
     return {
-        "n_segments": n,
-        "dof": dof(n),
-        "dt_s": c.grid.h,
-        "natural_period_s": c.spacecraft.chains[0].natural_period(),
-        "n_steps": c.grid.n_steps,
-        "tf_s": float(bsm.t_s[-1]),
-        "n_samples": bsm.n_samples,
-        "cross_engine_attitude_max_rad": float(metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN).max()),
-        "cross_engine_rate_max_radps": float(metrics.vector_difference(bsm.omega_BN_B, mj.omega_BN_B).max()),
-        "cross_engine_joint_theta_max_rad": float(np.abs(bsm.extras["chain_theta"] - mj.extras["chain_theta"]).max()),
-        "cross_engine_position_max_m": float(metrics.vector_difference(bsm.r_CN_N, mj.r_CN_N).max()),
+        "n_segments": n, "dof": dof(n), "dt_s": c.grid.h, "natural_period_s": c.spacecraft.chains[0].natural_period(),
+        "n_steps": c.grid.n_steps, "tf_s": float(bsm.t_s[-1]), "n_samples": bsm.n_samples,
+        **metrics.max_differences(bsm, mj, ("attitude", "rate", "joint_theta", "position")),
         "root_theta_range_rad": float(np.ptp(bsm.extras["chain_theta"][:, 0])),
-        "joints": n_j,
+        "joints": 2 * n,
     }
 
 
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict,
               timing: list[tuple[str, dict]] | None = None) -> dict[str, Any]:
-    """One row per N (:func:`row`); with ``timing`` (:func:`measure_costs`) each row gains
-    ``bsm_s_per_step``, ``mujoco_s_per_step`` and the summary the affine fits."""
-    rows = []
-    for label, c in cases.items():
-        n = c.spacecraft.chains[0].n_segments
-        rows.append(row(n, c, trajectories[label]["bsm"], trajectories[label]["mujoco"]))
+    """One row per N (:func:`row`); with ``timing`` (the runtime rows of
+    :func:`~dyncompare.scenarios.common.run`) each row gains ``bsm_s_per_step``,
+    ``mujoco_s_per_step`` and the summary the affine fits."""
+    rows = [row(c.spacecraft.chains[0].n_segments, c, trajectories[label]["bsm"], trajectories[label]["mujoco"])
+            for label, c in cases.items()]
     out: dict[str, Any] = {
         "dof_axis": "6 + 4 N, the DOF axis of Basilisk's script (mechanical DOF: 6 + 2 N)",
         "initial_state": "both engines start the system CoM at rest at the origin",
@@ -308,30 +210,4 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
                 require(f"N = {n}: {e} cost per step [s]", r[f"{e}_s_per_step"], np.inf, above=0.0)
 
 
-# ------------------------------------------------------------------ run, bench
-
-
-def run(show_plots: bool = False, save_json: bool = False, save_timing: bool = False, results_dir=None,
-        **params: Any) -> ScenarioResult:
-    """Run the scenario: every case on both engines, the summary, the figures; with timing
-    the runtime protocol on ``timing_steps`` steps of each case (costs into the JSON rows,
-    ``scenarioCompareFlexPanels_runtime.csv``, figure ``runtime``); files written together.
-    Parameters as :func:`dyncompare.scenarios.common.run`."""
-    p = common.run_parameters(params, results_dir, save_timing, validate_parameters)
-    cs = cases(p)
-    trajectories = {label: run_case(c) for label, c in cs.items()}
-    result = ScenarioResult(p, trajectories)
-    timing = measure_costs(p, cs) if p["save_timing"] else None
-    result.summary = {**summary_header(NAME, p), **summarize(p, cs, trajectories, timing)}
-    result.figures = figures(p, trajectories, result.summary)
-    return common.finish_run(NAME, result, save_json, show_plots, timing, TIMING_HEADER)
-
-
-def bench(regime: str | None = None, trials: int = 5, **params: Any) -> dict[str, Any]:
-    """Median propagation times of both engines on ``timing_steps`` steps of one case
-    (``regime``: its label, ``"N=<n>"``)."""
-    p = validate_parameters(**params)
-    labels = timed(p)
-    if regime not in labels:
-        raise ValueError(f"{NAME} needs --regime {' or '.join(labels)}, got {regime!r}")
-    return bench_case(NAME, regime, timed_case(p, regime), trials)
+run, bench = common.entry_points(__name__)

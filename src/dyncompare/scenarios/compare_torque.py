@@ -16,22 +16,21 @@ MuJoCo orbiting in the ``com_relative`` frame, where the floor is gone.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
 from .. import metrics
 from ..attitude.momentum import analytic_momentum, cumulative_integral, momentum_error  # noqa: F401
-import dataclasses
-import math
-
 from ..case import Case, Inputs, InitialState, TimeGrid, as_gravity
 from ..case.options import EngineOptions
 from ..spacecraft import Hub, Spacecraft
+from ..spacecraft.description import check_inertia
 from . import common
 from .common import final_state_block, initial_orbit_state, orbit_elements, require, require_true
-from .floors import ensemble_stats, ulp_ensemble
-from .parameters import Param, common_parameters, validate
+from .floors import dt_exponent, floor_stats, log_median_standard_error, require_roundoff_law, ulp_cases  # noqa: F401
+from .parameters import Param, check_whole_multiple, common_parameters, validate
 
 NAME = "scenarioCompareTorque"
 #: the two cases of the scenario (also the ``bench`` regimes), with their table labels
@@ -61,14 +60,8 @@ FLOOR_ENSEMBLE_TF_S = 150.0
 
 
 def _check(p: dict[str, Any]) -> None:
-    from ..spacecraft.description import check_inertia
-
     check_inertia("inertia_diag", p["inertia_diag"])
-    n = p["tf"] / p["record_dt"]
-    if round(n) < 1 or abs(n - round(n)) > 1e-9 * max(1.0, n):
-        raise ValueError(
-            f"parameter 'tf' = {p['tf']!r} is invalid: expected a whole multiple of record_dt = {p['record_dt']!r} s"
-        )
+    check_whole_multiple(p, "tf", "record_dt")
 
 
 def validate_parameters(**params: Any) -> dict[str, Any]:
@@ -114,16 +107,12 @@ def experiment_cases(p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Cas
     """MuJoCo orbiting and at rest from each one-ulp perturbation of ``omega0_B`` at every
     step of :data:`FLOOR_REFINEMENTS` over :func:`ensemble_horizon`; MuJoCo orbiting in the
     ``com_relative`` frame at dt over the scenario's horizon."""
-    out = {}
-    tf = ensemble_horizon(p)
+    out, tf = {}, ensemble_horizon(p)
     for k in FLOOR_REFINEMENTS:
         grid = TimeGrid.from_horizon(p["dt"] / k, tf, p["record_dt"], horizon_name="tf")
         for m in CASES:
-            base = cases[m]
-            for j, w in enumerate(ulp_ensemble(base.initial.omega_BN_B, FLOOR_ENSEMBLE_DRAWS)):
-                out[_floor_label(k, j, m)] = base.replace(
-                    initial=dataclasses.replace(base.initial, omega_BN_B=w), grid=grid, engines=("mujoco",),
-                    name=_floor_label(k, j, m))
+            out.update(ulp_cases(cases[m], FLOOR_ENSEMBLE_DRAWS, lambda j: _floor_label(k, j, m), grid=grid,
+                                 engines=("mujoco",)))
     out["orbiting/mujoco/com_relative"] = cases["orbiting"].replace(
         options=EngineOptions(mujoco_frame="com_relative"), engines=("mujoco",), name="orbiting/mujoco/com_relative")
     return out
@@ -132,29 +121,8 @@ def experiment_cases(p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Cas
 def floor_ensemble_by_dt(p: dict[str, Any], trajectories: dict) -> dict[str, dict[str, Any]]:
     """``{f"{dt:g}": ensemble_stats}`` of MuJoCo's orbiting-vs-at-rest attitude floor [rad]
     (max over the ensemble horizon) per step of :data:`FLOOR_REFINEMENTS`."""
-    out = {}
-    for k in FLOOR_REFINEMENTS:
-        floors = []
-        for j in range(FLOOR_ENSEMBLE_DRAWS):
-            orb, rest = (trajectories[_floor_label(k, j, m)]["mujoco"] for m in CASES)
-            floors.append(metrics.attitude_difference(orb.sigma_BN, rest.sigma_BN).max())
-        out[f"{p['dt'] / k:g}"] = ensemble_stats(floors)
-    return out
-
-
-def log_median_standard_error(stats: dict[str, Any]) -> float:
-    """Standard error of ``log10(median)`` of an ensemble: ``1.2533 std(log10 values) / sqrt(n)``
-    (the median of ``n`` draws of a log-normal-like spread)."""
-    logs = np.log10(np.asarray(stats["values"], float))
-    return float(1.2533 * np.std(logs, ddof=1) / math.sqrt(len(logs)))
-
-
-def dt_exponent(by_dt: dict[str, dict[str, Any]]) -> float:
-    """Least-squares slope of ``log(median floor)`` against ``log(dt)``: 4 for RK4 truncation,
-    1/2 for a random walk of independent per-step rounding errors, 0 for a fixed error."""
-    dts = np.log10([float(k) for k in by_dt])
-    med = np.log10([b["median"] for b in by_dt.values()])
-    return float(np.polyfit(dts, med, 1)[0])
+    return {f"{p['dt'] / k:g}": floor_stats([trajectories[_floor_label(k, j, m)]["mujoco"] for m in CASES]
+                                            for j in range(FLOOR_ENSEMBLE_DRAWS)) for k in FLOOR_REFINEMENTS}
 
 
 def momentum(p: dict[str, Any], trajectories: dict) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray]]]:
@@ -189,17 +157,14 @@ def bias_roundoff_estimate(p: dict[str, Any]) -> float:
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
     """The motion metrics (orbiting vs at rest), then one block per motion."""
     orb, rest, coast = trajectories["orbiting"], trajectories["at_rest"], trajectories["coasting"]["mujoco"]
-    att = metrics.attitude_difference
     mom, by_dt = momentum(p, trajectories), motion_by_dt(p, trajectories)
     s = {
         "tf_s": float(orb["bsm"].t_s[-1]),
         "bsm_motion_identical": bool(np.array_equal(orb["bsm"].sigma_BN, rest["bsm"].sigma_BN)
                                      and np.array_equal(orb["bsm"].omega_BN_B, rest["bsm"].omega_BN_B)),
-        "bsm_motion_attitude_max_rad": float(att(orb["bsm"].sigma_BN, rest["bsm"].sigma_BN).max()),
-        "mujoco_motion_attitude_max_rad": float(att(orb["mujoco"].sigma_BN, rest["mujoco"].sigma_BN).max()),
-        "mujoco_motion_rate_max_radps": float(
-            metrics.vector_difference(orb["mujoco"].omega_BN_B, rest["mujoco"].omega_BN_B).max()),
-        "mujoco_coasting_attitude_max_rad": float(att(coast.sigma_BN, rest["mujoco"].sigma_BN).max()),
+        **metrics.max_differences(orb["bsm"], rest["bsm"], ("attitude",), "bsm_motion_"),
+        **metrics.max_differences(orb["mujoco"], rest["mujoco"], ("attitude", "rate"), "mujoco_motion_"),
+        **metrics.max_differences(coast, rest["mujoco"], ("attitude",), "mujoco_coasting_"),
         "bias_roundoff_estimate_radps2": bias_roundoff_estimate(p),
         "mujoco_motion_attitude_max_rad_by_dt": {f"{dt:g}": float(a.max()) for dt, (_, a) in by_dt.items()},
     }
@@ -210,14 +175,13 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
             "mujoco_motion_floor_ensemble_by_dt": ensemble,
             "mujoco_motion_floor_ensemble_horizon_s": float(ensemble_horizon(p)),
             "mujoco_motion_floor_dt_exponent": dt_exponent(ensemble),
-            "mujoco_com_relative_motion_attitude_max_rad": float(att(cr.sigma_BN, rest["mujoco"].sigma_BN).max()),
+            **metrics.max_differences(cr, rest["mujoco"], ("attitude",), "mujoco_com_relative_motion_"),
         })
     for m in CASES:
         b, mj = trajectories[m]["bsm"], trajectories[m]["mujoco"]
         s[m] = {
             "n_samples": b.n_samples,
-            "cross_engine_attitude_max_rad": float(att(b.sigma_BN, mj.sigma_BN).max()),
-            "cross_engine_rate_max_radps": float(metrics.vector_difference(b.omega_BN_B, mj.omega_BN_B).max()),
+            **metrics.max_differences(b, mj, ("attitude", "rate")),
             "bsm_momentum_error_max": float(mom[m]["bsm"][1].max()),
             "mujoco_momentum_error_max": float(mom[m]["mujoco"][1].max()),
             "final_state": {"bsm": final_state_block(b, True), "mujoco": final_state_block(mj, True)},
@@ -263,31 +227,16 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
 
 def check_floor_ensemble(summary: dict[str, Any]) -> None:
     """The floor is round-off, judged on the ensemble (``CheckFailed`` naming the check):
-
-    Every per-step rounding error is a fresh draw, so a round-off floor can fall with the
-    step at most like a random walk of them, ``sqrt(dt)`` (fewer, larger steps), and need not
-    fall at all; RK4 truncation falls as ``dt^4``. For each refinement ``k`` (dt/k against
-    dt) the ratio of the ensemble medians must lie between ``k^(-1/2) / F`` and ``F``, where
-    ``F = 10^(4 s)`` and ``s`` is the standard error of the difference of the two
-    log-medians, from the ensembles' own spread (:func:`log_median_standard_error`):
-    within four standard errors of the random-walk law below and of no change above. A
-    truncation error (ratio ``k^-4``) fails it. Each median lies in [1e-10, 1e-4] rad, and
-    MuJoCo in the com_relative frame is below 1e-3 of the median at dt.
-    """
+    each median lies in [1e-10, 1e-4] rad, the medians follow a round-off law under
+    refinement within :data:`CHECK_SIGMAS` standard errors (:func:`.floors.require_roundoff_law`:
+    a truncation error fails it), and MuJoCo in the com_relative frame is below 1e-3 of the
+    median at dt."""
     by_dt = summary["mujoco_motion_floor_ensemble_by_dt"]
-    dts = list(by_dt)
-    ref = by_dt[dts[0]]
-    for dt in dts:
-        require(f"MuJoCo floor ensemble median at dt = {dt} s [rad]", by_dt[dt]["median"], 1e-4, above=1e-10)
-    for dt in dts[1:]:
-        k = float(dts[0]) / float(dt)
-        se = math.hypot(log_median_standard_error(ref), log_median_standard_error(by_dt[dt]))
-        band = 10.0 ** (CHECK_SIGMAS * se)
-        ratio = by_dt[dt]["median"] / ref["median"]
-        require(f"MuJoCo floor ensemble: median ratio dt/{k:g} : dt (bounds k^-1/2 / F, F; F = {band:.3g} from "
-                f"the spread)", ratio, band, above=k**-0.5 / band)
+    for dt, stats in by_dt.items():
+        require(f"MuJoCo floor ensemble median at dt = {dt} s [rad]", stats["median"], 1e-4, above=1e-10)
+    require_roundoff_law("MuJoCo floor ensemble", by_dt, CHECK_SIGMAS)
     require("MuJoCo com_relative orbiting vs at rest, against 1e-3 x the ensemble median at dt [rad]",
-            summary["mujoco_com_relative_motion_attitude_max_rad"], 1e-3 * ref["median"])
+            summary["mujoco_com_relative_motion_attitude_max_rad"], 1e-3 * next(iter(by_dt.values()))["median"])
 
 
 run, bench = common.entry_points(__name__)

@@ -9,6 +9,7 @@ through :func:`validate`, which rejects unknown names and bad values with a
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -178,4 +179,48 @@ def validate(
             raise ValueError(f"parameter 'eccentricity' gives a periapsis radius {periapsis!r} m; expected > 0")
     if extra_checks is not None:
         extra_checks(out)
+    return out
+
+
+#: parameters that choose how a scenario runs and where its files go, not the physics
+RUN_OPTIONS = ("results_dir", "save_timing", "timing_trials")
+
+
+def check_whole_multiple(p: dict[str, Any], name: str, of: str) -> None:
+    """``p[name]`` is a whole multiple (at least 1) of ``p[of]`` (e.g. ``tf`` of ``record_dt``), else
+    ``ValueError`` naming both."""
+    n = p[name] / p[of]
+    if round(n) < 1 or abs(n - round(n)) > 1e-9 * max(1.0, n):
+        raise ValueError(f"parameter {name!r} = {p[name]!r} is invalid: expected a whole multiple of {of} = "
+                         f"{p[of]!r} s")
+
+
+def check_horizon(p: dict[str, Any], name: str, tf: float, what: str = "the horizon") -> None:
+    """A horizon ``tf`` [s] set by the parameter ``name`` holds at least one sampling period
+    ``record_dt``, else ``ValueError`` naming ``name``."""
+    if tf < p["record_dt"]:
+        raise ValueError(f"parameter {name!r} = {p[name]!r} is invalid: {what} {tf:.6g} s is shorter than "
+                         f"record_dt = {p['record_dt']!r} s")
+
+
+def at_defaults(spec: list[Param], p: dict[str, Any], ignore: tuple[str, ...] = ()) -> bool:
+    """True when every parameter of ``spec`` but :data:`RUN_OPTIONS` and ``ignore`` has its
+    default value in ``p`` (checks calibrated on the defaults apply)."""
+    return all(p[q.name] == q.coerce(q.default) for q in spec if q.name not in RUN_OPTIONS + tuple(ignore))
+
+
+def whole_counts(name: str, value: Any) -> list[int]:
+    """``value`` as a non-empty list of distinct whole numbers >= 1 (segment or panel counts),
+    else ``ValueError`` naming the parameter ``name``."""
+    bad = ValueError(f"parameter {name!r} = {value!r} is invalid: expected a non-empty list of distinct "
+                     "whole numbers >= 1")
+    if not isinstance(value, (list, tuple)) or not value:
+        raise bad
+    out = []
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not float(v).is_integer() or v < 1:
+            raise bad
+        out.append(int(v))
+    if len(set(out)) != len(out):
+        raise bad
     return out

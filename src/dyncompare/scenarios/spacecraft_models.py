@@ -1,5 +1,7 @@
-"""The reaction-wheel-and-panel spacecraft of the multibody scenarios, built once from
-scenario parameters (the single source both engines are generated from)."""
+"""The spacecraft of the multibody scenarios, built once from scenario parameters (the single
+source both engines are generated from): the reaction-wheel-and-panel spacecraft
+(:data:`SPACECRAFT_PARAMETERS`, :func:`build_spacecraft`) and the hub with two arrays of
+hinged-chain segments (:data:`CHAIN_ARRAY_PARAMETERS`, :func:`chain_spacecraft`)."""
 
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ import numpy as np
 
 from ..case import InitialState, Inputs
 from ..spacecraft import HingedPanel, Hub, ReactionWheel, Spacecraft
+from ..spacecraft.chain import HingedChain
 from ..spacecraft.description import check_inertia
 from .parameters import Param
 
@@ -119,3 +122,45 @@ def initial_state(p: dict[str, Any], sc: Spacecraft, r_CN_N, v_CN_N) -> InitialS
 def inputs(p: dict[str, Any], sc: Spacecraft, *, wheel_torques: bool = True) -> Inputs:
     """The wheels' constant motor torques ``rw_torque`` (off with ``wheel_torques=False``)."""
     return Inputs.build(len(sc.wheels), len(sc.panels), wheel_torque=p["rw_torque"] if wheel_torques else None)
+
+
+# ---------------------------------------------------------------------- hinged-chain arrays
+CHAIN_NAMES = ("array_px", "array_mx")  # order: chain hinged at +x, chain hinged at -x
+#: parameters of the hub with two arrays, each a chain of N segments (scenarioCompareFlexPanels)
+CHAIN_ARRAY_PARAMETERS: list[Param] = [
+    Param("hub_mass", 600.0, "kg", "hub mass (CoM at B)", low=0.0, low_open=True),
+    Param("hub_inertia", [400.0, 380.0, 360.0], "kg m^2", "hub principal inertia about its CoM", kind="list",
+          length=3, low=0.0, low_open=True),
+    Param("array_mass", 60.0, "kg", "mass of each array (segment mass array_mass / N)", low=0.0, low_open=True),
+    Param("array_length", 3.0, "m", "length of each array (segment half-length array_length / 2N)", low=0.0,
+          low_open=True),
+    Param("hinge_x", 0.8, "m", "root hinges at (+hinge_x, 0, 0) and (-hinge_x, 0, 0)", low=0.0),
+    Param("panel_k", 600.0, "N m/rad", "stiffness of every joint", low=0.0, low_open=True),
+    Param("panel_c", 5.0, "N m s/rad", "damping of every joint", low=0.0),
+    Param("theta0_deg", 8.0, "deg", "initial angle of each root joint (the others 0, all rates 0)", low=-90.0,
+          high=90.0),
+    Param("omega0_B", [0.010, -0.020, 0.015], "rad/s", "initial hub rate (attitude identity)", kind="list",
+          length=3),
+]
+
+
+def array_chains(p: dict[str, Any], n: int) -> tuple[HingedChain, HingedChain]:
+    """The two arrays with ``n`` segments each (root joints at ``theta0_deg``, the rest 0),
+    placed by ``panel_layout`` (:func:`panel_root_dcm`)."""
+    theta0 = np.zeros(n)
+    theta0[0] = math.radians(p["theta0_deg"])  # = deg * (pi/180), Basilisk's conversion
+    return tuple(
+        HingedChain.from_array(name, n, p["array_mass"], p["array_length"], p["panel_k"], p["panel_c"],
+                               (x, 0.0, 0.0), panel_root_dcm(x, p["panel_layout"]), theta0=theta0)
+        for name, x in zip(CHAIN_NAMES, (p["hinge_x"], -p["hinge_x"]))
+    )
+
+
+def chain_spacecraft(p: dict[str, Any], n: int) -> Spacecraft:
+    """Hub (CoM at B) and the two ``n``-segment arrays (:func:`array_chains`)."""
+    return Spacecraft(Hub(p["hub_mass"], np.diag(p["hub_inertia"])), chains=array_chains(p, n))
+
+
+def chain_natural_period(p: dict[str, Any], n: int) -> float:
+    """``T_n = 2 pi sqrt((I_bar + m d^2) / k)`` [s] of one segment of an ``n``-segment array on one joint."""
+    return HingedChain.from_array("a", n, p["array_mass"], p["array_length"], p["panel_k"], p["panel_c"]).natural_period()

@@ -21,7 +21,7 @@ from ..runner import plan
 from ..scenarios.compare_rw_panels import validate_parameters as validate_free_flyer
 from ..scenarios.spacecraft_models import build_spacecraft, initial_state, inputs
 from ..spacecraft import HingedPanel, Spacecraft
-from ..timing import machine_description, time_interleaved
+from ..timing import fit_affine, machine_description, time_interleaved  # noqa: F401  (fit_affine re-exported)
 
 NAME = "benchmarkScaling"
 
@@ -98,18 +98,6 @@ def measure(p: dict[str, Any]) -> list[dict[str, Any]]:
         med = time_interleaved(calls, p["timing_trials"])
         rows.append({"n_panels": n, **{f"{k}_s_per_step": v / p["n_steps"] for k, v in med.items()}})
     return rows
-
-
-def fit_affine(n, cost) -> dict[str, float]:
-    """Least-squares ``cost = a + b n`` over every point: ``{"fixed_s": a, "per_panel_s": b,
-    "r2": coefficient of determination}`` (costs per step [s])."""
-    n = np.asarray(n, float)
-    cost = np.asarray(cost, float)
-    b, a = np.polyfit(n, cost, 1)
-    resid = cost - (a + b * n)
-    total = float(np.sum((cost - cost.mean()) ** 2))
-    r2 = 1.0 - float(np.sum(resid**2)) / total if total > 0 else 1.0
-    return {"fixed_s": float(a), "per_panel_s": float(b), "r2": r2}
 
 
 ENGINE_LABELS = {"bsm": "BSM (ours)", "mujoco": "MuJoCo (ours)", "basilisk_bsm": "Basilisk spacecraft",
