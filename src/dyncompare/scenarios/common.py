@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import metrics
 from ..case import Case, InitialState, step_count  # noqa: F401  (step_count re-exported)
 from ..engines import Trajectory
 from ..io import ResultSet, provenance
@@ -48,6 +49,14 @@ def kepler_truth(mu: float, oe0: ClassicalElements, times: np.ndarray) -> Trajec
     """The analytic two-body truth at ``times`` [s]."""
     r, v = KeplerOrbit(mu, oe0).states(np.asarray(times, float))
     return Trajectory("kepler", np.asarray(times, float), r, v)
+
+
+def kepler_errors(p: dict[str, Any], runs: dict[str, Trajectory], engines=("bsm", "mujoco")) -> dict[str, float]:
+    """``{"<engine>_vs_kepler_max_m": max distance of its system CoM from the Kepler truth}``
+    [m] for each engine's trajectory in ``runs``, the truth of the parameters' orbit at the
+    samples of the first engine (every engine on the same grid)."""
+    truth = kepler_truth(p["mu"], orbit_elements(p), runs[engines[0]].t_s)
+    return {f"{e}_vs_kepler_max_m": metrics.max_difference(runs[e], truth, "position") for e in engines}
 
 
 def orbit_period(mu: float, oe0: ClassicalElements) -> float:

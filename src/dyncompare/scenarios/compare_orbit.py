@@ -16,8 +16,8 @@ from .. import metrics
 from ..case import Case, TimeGrid, as_gravity
 from ..spacecraft import Hub, Spacecraft
 from . import common
-from .common import final_state_block, kepler_truth, orbit_elements, orbit_period, require, require_true
-from .parameters import Param, common_parameters, validate
+from .common import final_state_block, kepler_errors, kepler_truth, orbit_elements, orbit_period, require, require_true
+from .parameters import Param, check_horizon, common_parameters, validate
 
 NAME = "scenarioCompareOrbit"
 
@@ -36,12 +36,7 @@ def _check(p: dict[str, Any]) -> None:
     from ..spacecraft.description import check_inertia
 
     check_inertia("inertia_diag", p["inertia_diag"])
-    requested, _ = horizon(p)
-    if requested < p["record_dt"]:
-        raise ValueError(
-            f"parameter 'n_orbits' = {p['n_orbits']!r} is invalid: the horizon {requested:.6g} s is shorter than "
-            f"record_dt = {p['record_dt']!r} s"
-        )
+    check_horizon(p, "n_orbits", horizon(p)[0])
 
 
 def validate_parameters(**params: Any) -> dict[str, Any]:
@@ -66,16 +61,14 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
     """The JSON metrics of the scenario contract and the final states."""
     bsm, mj = trajectories["main"]["bsm"], trajectories["main"]["mujoco"]
-    truth = kepler_truth(p["mu"], orbit_elements(p), bsm.t_s)
     requested, tf = horizon(p)
     return {
         "n_samples": bsm.n_samples,
         "requested_tf_s": requested,
         "tf_s": tf,
         "orbit_period_s": orbit_period(p["mu"], orbit_elements(p)),
-        "bsm_vs_kepler_max_m": float(metrics.position_difference(bsm.r_CN_N, truth.r_CN_N).max()),
-        "mujoco_vs_kepler_max_m": float(metrics.position_difference(mj.r_CN_N, truth.r_CN_N).max()),
-        "cross_engine_position_max_m": float(metrics.position_difference(bsm.r_CN_N, mj.r_CN_N).max()),
+        **kepler_errors(p, trajectories["main"]),
+        **metrics.max_differences(bsm, mj, ("position",)),
         "bsm_energy_drift": metrics.energy_drift(p["mu"], bsm.r_CN_N, bsm.v_CN_N),
         "mujoco_energy_drift": metrics.energy_drift(p["mu"], mj.r_CN_N, mj.v_CN_N),
         "final_state": {"bsm": final_state_block(bsm, False), "mujoco": final_state_block(mj, False)},

@@ -29,15 +29,14 @@ from typing import Any
 import numpy as np
 
 from .. import metrics
-from ..attitude import mrp_to_dcm
 from ..attitude.momentum import cumulative_integral
 from ..case import Case, TimeGrid
 from ..case.options import CHOICES, EngineOptions, check_choice
 from ..diagnostics import diagnostics
-from ..engines.bsm import gravity_gradient as gg
-from .common import orbit_elements, orbit_period
-from .floors import MAX_DRAWS, ensemble_stats, ulp_ensemble
-from .parameters import Param
+from ..gravity_torque import torque_history
+from .common import orbit_elements, orbit_period, require
+from .floors import MAX_DRAWS, floor_stats, ulp_cases
+from .parameters import Param, check_horizon
 
 #: the notebook parameters of the experiments (defaults: the scenario as Basilisk runs it)
 OPTION_PARAMETERS: list[Param] = [
@@ -68,10 +67,7 @@ def check_parameters(p: dict[str, Any]) -> None:
         except ValueError:
             raise ValueError(f"parameter {name!r} = {p[name]!r} is invalid: expected one of "
                              f"{', '.join(map(repr, CHOICES[name]))}") from None
-    tf = ensemble_horizon(p)
-    if tf < p["record_dt"]:
-        raise ValueError(f"parameter 'floor_ensemble_orbits' = {p['floor_ensemble_orbits']!r} is invalid: the "
-                         f"ensemble horizon {tf:.6g} s is shorter than record_dt = {p['record_dt']!r} s")
+    check_horizon(p, "floor_ensemble_orbits", ensemble_horizon(p), "the ensemble horizon")
 
 
 def options(p: dict[str, Any]) -> EngineOptions:
@@ -136,9 +132,8 @@ def experiment_cases(p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Cas
     compact = cases["compact"]
     grid = TimeGrid.from_horizon(p["dt"], ensemble_horizon(p), p["record_dt"], horizon_name="floor_ensemble_orbits")
     com_relative = main.replace(mujoco_frame="com_relative")
-    for k, w in enumerate(ulp_ensemble(compact.initial.omega_BN_B, p["floor_ensemble_draws"])):
-        draw = compact.replace(initial=dataclasses.replace(compact.initial, omega_BN_B=w), grid=grid,
-                               options=main, name=_draw_label(k))
+    for k, draw in enumerate(ulp_cases(compact, p["floor_ensemble_draws"], _draw_label, grid=grid,
+                                       options=main).values()):
         out[_draw_label(k)] = draw
         if k < COM_RELATIVE_DRAWS and main.mujoco_frame != "com_relative":
             out[_draw_label(k, "com_relative")] = draw.replace(options=com_relative, engines=("mujoco",),
@@ -263,18 +258,7 @@ def torque_along_trajectory(p: dict[str, Any], cases: dict[str, Case], trajector
     case = cases["extended"]
     sc, mu = case.spacecraft, case.mu
     fine = trajectories[_fine_label()]["bsm"]
-    tau_N, own_N = [], []
-    for k in range(fine.n_samples):
-        th = fine.panel_theta[k]
-        m, r = sc.body_mass_distribution(th)
-        c = (m[:, None] * r).sum(axis=0) / m.sum()
-        BN = mrp_to_dcm(fine.sigma_BN[k])
-        r_B = fine.r_CN_N[k] - BN.T @ c
-        bodies = gg.bodies_torque_B(mu, r_B, BN, m, r, c)
-        system = gg.system_inertia_torque_B(mu, fine.r_CN_N[k], BN, sc.system_inertia_about_com(th))
-        tau_N.append(BN.T @ bodies)
-        own_N.append(BN.T @ (system - bodies))
-    tau_N, own_N = np.array(tau_N), np.array(own_N)
+    tau_N, own_N = torque_history(sc, mu, fine)
     dt = float(fine.t_s[1] - fine.t_s[0])
     dH = cumulative_integral(tau_N, dt)
     i_mean = float(np.trace(sc.system_inertia_about_com(case.initial.hinge_theta)) / 3.0)
@@ -312,16 +296,15 @@ def compact_floor_ensemble(p: dict[str, Any], trajectories: dict) -> dict[str, A
     n = p["floor_ensemble_draws"]
     nominal = trajectories.get("compact/nominal", trajectories["compact"])
     draws = [trajectories[_draw_label(k)] for k in range(n)]
-    block = ensemble_stats(_attitude(d["bsm"], d["mujoco"]).max() for d in draws)
+    block = floor_stats((d["bsm"], d["mujoco"]) for d in draws)
     block["horizon_s"] = float(nominal["bsm"].final.t_s[-1])
     block["nominal_rad"] = float(_attitude(nominal["bsm"], nominal["mujoco"]).max())
-    block["mujoco_ulp_sensitivity_rad"] = ensemble_stats(_attitude(d["mujoco"], nominal["mujoco"]).max() for d in draws)
-    block["bsm_ulp_sensitivity_rad"] = ensemble_stats(_attitude(d["bsm"], nominal["bsm"]).max() for d in draws)
+    block["mujoco_ulp_sensitivity_rad"] = floor_stats((d["mujoco"], nominal["mujoco"]) for d in draws)
+    block["bsm_ulp_sensitivity_rad"] = floor_stats((d["bsm"], nominal["bsm"]) for d in draws)
     if p["mujoco_frame"] != "com_relative":
         ref = trajectories["compact/nominal/mujoco/com_relative"]["mujoco"]
-        block["com_relative_ulp_sensitivity_rad"] = ensemble_stats(
-            _attitude(trajectories[_draw_label(k, "com_relative")]["mujoco"], ref).max()
-            for k in range(min(n, COM_RELATIVE_DRAWS)))
+        block["com_relative_ulp_sensitivity_rad"] = floor_stats(
+            (trajectories[_draw_label(k, "com_relative")]["mujoco"], ref) for k in range(min(n, COM_RELATIVE_DRAWS)))
     else:
         block["com_relative_ulp_sensitivity_rad"] = block["mujoco_ulp_sensitivity_rad"]
     return block
@@ -338,3 +321,63 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
         "gravity_experiment": gravity_experiment(p, trajectories, floor),
         "gravity_gradient_along_trajectory": torque_along_trajectory(p, cases, trajectories),
     }
+
+
+# ---------------------------------------------------------------------- checks
+def check_experiments(summary: dict[str, Any], p: dict[str, Any]) -> None:
+    """The checks of the gravity experiment and the floor ensemble (``CheckFailed`` naming the
+    check, the value and the bound).
+
+    A round-off floor is a random draw: the compact floor of the parameters' MuJoCo frame is
+    the larger of the experiment's single run (BSM without gradient torque against MuJoCo
+    with per-body gravity) and the ensemble's largest draw, and the inertial frame's floor
+    (the gyroscopic-bias floor) the larger of the inertial single run and, when the
+    ensemble ran inertial, its largest draw. The ensemble is a floor unless the scenario's
+    own BSM carries the full-inertia gradient torque (``bsm_gravity_gradient =
+    "system_inertia"`` turns the hub's own inertia, which MuJoCo does not: the compact
+    regime is then not the same physics in the two engines, and its checks are skipped).
+    Then:
+
+    1. every ensemble draw of the compact regime stays within the compact bound (1e-3 rad),
+       and the BSM's own one-ulp sensitivity is negligible (below 1e-9 rad): the floor is
+       MuJoCo's;
+    2. with MuJoCo's per-body gravity and no gradient torque on the BSM the extended
+       difference exceeds 100 x the inertial floor; with uniform gravity in MuJoCo it falls
+       below 100 x the compact floor; with the bodies' gradient torque on the BSM below a
+       thousandth of the first (the torque of the bodies' CoMs is all but that of Part B);
+    3. MuJoCo's angular momentum about its CoM changes by the integral of the bodies'
+       gravity-gradient torque (mismatch below 1 % of the change), the BSM's not at all;
+    4. the two MuJoCo frames agree on the extended regime within 10 x the inertial floor;
+       with the ensemble in the inertial frame, the com_relative compact floor is below the
+       ensemble's median and MuJoCo's one-ulp sensitivity there below 1e-3 of the inertial one.
+    """
+    ens, ge = summary["compact_floor_ensemble"], summary["gravity_experiment"]
+    gt = summary["gravity_gradient_along_trajectory"]
+    cr = ge["com_relative"]
+    inertial = ge["mujoco_frame"] == "inertial"
+    is_floor = p["bsm_gravity_gradient"] != "system_inertia"
+    single = cr["compact_bsm_vs_inertial_attitude_max_rad"] if inertial else cr["compact_floor_rad"]
+    floor = max(single, ens["max"] if is_floor else 0.0)
+    inertial_floor = max(cr["compact_bsm_vs_inertial_attitude_max_rad"], ens["max"] if inertial and is_floor else 0.0)
+    if is_floor:
+        require(f"compact floor ensemble ({ens['n']} one-ulp draws): largest draw [rad]", ens["max"], 1e-3)
+        require("compact floor ensemble: BSM one-ulp sensitivity, largest [rad]", ens["bsm_ulp_sensitivity_rad"]["max"],
+                1e-9)
+    part_b = ge["per_body+none"]["attitude_max_rad"]
+    require(f"gravity experiment (per_body, none): extended attitude over 100 x the inertial floor {inertial_floor:.3g} "
+            "rad [rad]", part_b, np.inf, above=100.0 * inertial_floor)
+    require(f"gravity experiment (uniform, none): extended attitude below 100 x the compact floor {floor:.3g} rad [rad]",
+            ge["uniform+none"]["attitude_max_rad"], 100.0 * floor)
+    require(f"gravity experiment (per_body, bodies): extended attitude below 1e-3 x that of (per_body, none) "
+            f"{part_b:.4g} rad [rad]", ge["per_body+bodies"]["attitude_max_rad"], 1e-3 * part_b)
+    change = gt["mujoco_momentum_change_max_kgm2ps"]
+    require("MuJoCo momentum change against the integrated gravity-gradient torque [kg m^2/s]",
+            gt["momentum_mismatch_max_kgm2ps"], 0.01 * change)
+    require("BSM momentum change (uniform gravity) [kg m^2/s]", gt["bsm_momentum_change_max_kgm2ps"], 0.01 * change)
+    require("extended regime: MuJoCo inertial vs com_relative within 10 x the inertial floor [rad]",
+            cr["extended_inertial_vs_com_relative_attitude_max_rad"], 10.0 * inertial_floor)
+    if inertial and is_floor:
+        require("com_relative compact floor below the inertial ensemble median [rad]", cr["compact_floor_rad"],
+                ens["median"])
+        require("com_relative one-ulp sensitivity below 1e-3 x the inertial one [rad]", cr["ulp_sensitivity_rad"]["max"],
+                1e-3 * ens["mujoco_ulp_sensitivity_rad"]["median"])

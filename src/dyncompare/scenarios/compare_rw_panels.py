@@ -21,7 +21,7 @@ from .. import metrics
 from ..case import Case, TimeGrid
 from . import common
 from .common import final_state_block, require, require_true
-from .parameters import Param, common_parameters, validate
+from .parameters import Param, at_defaults, check_whole_multiple, common_parameters, validate
 from .spacecraft_models import build_spacecraft, check_spacecraft_parameters, initial_state, inputs, spacecraft_parameters
 
 NAME = "scenarioCompareRwPanels"
@@ -54,11 +54,7 @@ PARAMETERS: list[Param] = (
 
 def _check(p: dict[str, Any]) -> None:
     check_spacecraft_parameters(p)
-    n = p["tf"] / p["record_dt"]
-    if round(n) < 1 or abs(n - round(n)) > 1e-9 * max(1.0, n):
-        raise ValueError(
-            f"parameter 'tf' = {p['tf']!r} is invalid: expected a whole multiple of record_dt = {p['record_dt']!r} s"
-        )
+    check_whole_multiple(p, "tf", "record_dt")
 
 
 def validate_parameters(**params: Any) -> dict[str, Any]:
@@ -98,13 +94,8 @@ def cross_engine_metrics(bsm, mj) -> dict[str, float]:
     panels per sample (up to sqrt(2) larger): only the latter is comparable with
     Basilisk's figure.
     """
-    return {
-        "cross_engine_attitude_max_rad": float(metrics.attitude_difference(bsm.sigma_BN, mj.sigma_BN).max()),
-        "cross_engine_rate_max_radps": float(metrics.vector_difference(bsm.omega_BN_B, mj.omega_BN_B).max()),
-        "cross_engine_wheel_speed_max_radps": float(metrics.vector_difference(bsm.wheel_speeds, mj.wheel_speeds).max()),
-        "cross_engine_panel_theta_max_rad": float(np.abs(bsm.panel_theta - mj.panel_theta).max()),
-        "panel_angle_error_max_rad": float(metrics.vector_difference(bsm.panel_theta, mj.panel_theta).max()),
-    }
+    return {**metrics.max_differences(bsm, mj, ("attitude", "rate", "wheel_speed", "panel_theta")),
+            **metrics.max_differences(bsm, mj, ("panel_angle_error",), prefix="")}
 
 
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
@@ -150,9 +141,7 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     if p["rw_mass"] > 1e3 * nm["rw_mass_kg"]:
         require("hinge difference above 1e3 x its near-massless value [rad]", summary["cross_engine_panel_theta_max_rad"],
                 np.inf, above=1e3 * nm["cross_engine_panel_theta_max_rad"])
-    defaults = validate_parameters()
-    if all(p[k] == defaults[k] for k in defaults if k not in ("results_dir", "save_timing", "timing_trials",
-                                                               "panel_layout")):
+    if at_defaults(PARAMETERS, p, ignore=("panel_layout",)):
         for key, bound in DEFAULT_BOUNDS[p["panel_layout"]].items():
             require(f"defaults ({p['panel_layout']}): cross-engine {key}", summary[f"cross_engine_{key}"], bound)
     n = int(round(p["tf"] / p["record_dt"])) + 1
