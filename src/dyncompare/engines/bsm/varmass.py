@@ -444,12 +444,18 @@ class VarMassBsm:
             return 1
         return 0
 
-    def propagate(self, y0: np.ndarray, dt: float, n_steps: int, record_every: int = 1):
-        """RK4 with the shared fixed-step driver (reference path, not compiled).
+    def propagate(self, y0: np.ndarray, dt: float, n_steps: int, record_every: int = 1, compiled: bool = False):
+        """RK4 with the shared fixed-step driver: this reference path (default) or, with
+        ``compiled``, the numba kernel of :mod:`.varmass_kernel` (same equations, ~1e3x faster).
 
         Returns ``(times (k,), states (k, n))``.
         """
         from ...integrator import propagate_fixed_step
+
+        if compiled:
+            from . import varmass_kernel
+
+            return varmass_kernel.propagate(self, y0, dt, n_steps, record_every)
 
         self.n_evaluations = 0
         t, s, _, _ = propagate_fixed_step(_rhs, _post, y0, dt, n_steps, record_every, self, compiled=False,
