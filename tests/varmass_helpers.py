@@ -25,7 +25,12 @@ def series_initial_state(mu: float):
     n = math.sqrt(mu / 7.0e6**3)
     return r, v, sigma, np.array([0.0, n, 0.0])
 
-def run_basilisk(sc, r_CN_N, v_CN_N, sigma0, omega0, mu, dt, n_steps, record_every, update_only=True, thruster_priority=2):
+def run_basilisk(sc, r_CN_N, v_CN_N, sigma0, omega0, mu, dt, n_steps, record_every, update_only=True, thruster_priority=2,
+                 record=True, slosh_history=False):
+    """Basilisk 2.12.1's BSM of ``sc``: records (every ``record_every`` steps, when ``record``),
+    the final effector states, the slosh states every record (``slosh_history``) and the wall
+    time of ``ExecuteSimulation`` [s] (``out["wall_s"]``; build and initialization excluded)."""
+    import time
     from Basilisk.utilities import SimulationBaseClass, macros, simIncludeThruster
     from Basilisk.simulation import spacecraft, fuelTank, sphericalPendulum, linearSpringMassDamper, thrusterDynamicEffector
     from Basilisk.architecture import messaging
@@ -109,24 +114,68 @@ def run_basilisk(sc, r_CN_N, v_CN_N, sigma0, omega0, mu, dt, n_steps, record_eve
     sim.AddModelToTask("t", tank, 1)
     sim.AddModelToTask("t", scObj, 0)
     rec_ns = dt_ns * record_every
-    log = scObj.scStateOutMsg.recorder(rec_ns)
-    sim.AddModelToTask("t", log)
-    mlog = tank.fuelTankOutMsg.recorder(rec_ns)
-    sim.AddModelToTask("t", mlog)
-    sim.InitializeSimulation()
-    dm = scObj.dynManager
     names = ["phi", "theta", "phiDot", "thetaDot", "mPend"] if sc.pendulum is not None else []
     for i in range(len(sc.smds)):
         names += [f"rho{i}", f"rhoDot{i}", f"mSmd{i}"]
+    if record:
+        log = scObj.scStateOutMsg.recorder(rec_ns)
+        sim.AddModelToTask("t", log)
+        mlog = tank.fuelTankOutMsg.recorder(rec_ns)
+        sim.AddModelToTask("t", mlog)
+    if slosh_history:
+        from Basilisk.utilities import pythonVariableLogger
+
+        def getter(name):
+            return lambda _: scObj.dynManager.getStateObject(name).getState()[0][0]
+
+        def com(i):
+            return lambda _: np.asarray(scObj.dynManager.getPropertyReference("centerOfMassSC")).ravel()[i]
+
+        spec = {n: getter(n) for n in names}
+        spec.update({f"c_B{i}": com(i) for i in range(3)})
+        spec["m_tank"] = getter(tank.getNameOfMassState())
+        spec["m_SC"] = lambda _: np.asarray(scObj.dynManager.getPropertyReference("m_SC")).ravel()[0]
+        slog = pythonVariableLogger.PythonVariableLogger(spec, rec_ns)
+        sim.AddModelToTask("t", slog)
+    sim.InitializeSimulation()
+    dm = scObj.dynManager
     sim.ConfigureStopTime(dt_ns * n_steps)
+    t0 = time.perf_counter()
     sim.ExecuteSimulation()
+    wall = time.perf_counter() - t0
+    final = {n: float(np.asarray(dm.getStateObject(n).getState()).ravel()[0]) for n in names}
+    m_tank = float(np.asarray(dm.getStateObject(tank.getNameOfMassState()).getState()).ravel()[0])
+    if not record:
+        return {"final": final, "m_tank_final": m_tank, "wall_s": wall}
     out = {
         "t": log.times() * 1e-9,
         "r_CN_N": np.array(log.r_CN_N), "v_CN_N": np.array(log.v_CN_N),
         "r_BN_N": np.array(log.r_BN_N), "v_BN_N": np.array(log.v_BN_N),
         "sigma_BN": np.array(log.sigma_BN), "omega_BN_B": np.array(log.omega_BN_B),
         "m_tank": np.array(mlog.fuelMass),
-        "final": {n: float(np.asarray(dm.getStateObject(n).getState()).ravel()[0]) for n in names},
-        "m_tank_final": float(np.asarray(dm.getStateObject(tank.getNameOfMassState()).getState()).ravel()[0]),
+        "final": final,
+        "m_tank_final": m_tank,
+        "wall_s": wall,
     }
+    if slosh_history:
+        out["slosh"] = {n: np.array(getattr(slog, n)) for n in names}
+        out["c_B"] = np.column_stack([np.array(getattr(slog, f"c_B{i}")) for i in range(3)])
+        out["m_SC"] = np.array(slog.m_SC)
+        out["m_tank_state"] = np.array(slog.m_tank)
     return out
+
+
+def basilisk_history(out, sc):
+    """A :class:`~dyncompare.varmass_metrics.VarMassHistory` of a :func:`run_basilisk` run made
+    with ``slosh_history=True`` (masses and CoM from Basilisk's own ``m_SC`` and
+    ``centerOfMassSC`` properties, the tank load from its state: the ``fuelTankOutMsg``
+    recorded here lags one step, the tank module running before the spacecraft)."""
+    from dyncompare.varmass_metrics import VarMassHistory
+
+    sl = out["slosh"]
+    k = len(out["t"])
+    rho = np.column_stack([sl[f"rho{i}"] for i in range(len(sc.smds))]) if sc.smds else np.zeros((k, 0))
+    phi = sl["phi"] if sc.pendulum is not None else np.zeros(k)
+    theta = sl["theta"] if sc.pendulum is not None else np.zeros(k)
+    return VarMassHistory(out["t"], out["r_BN_N"], out["v_BN_N"], out["r_CN_N"], out["v_CN_N"], out["sigma_BN"],
+                          out["omega_BN_B"], out["m_tank_state"], out["m_SC"], out["c_B"], rho, phi, theta)
