@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .attitude import dcm_to_quaternion, mrp_to_dcm
+from .attitude import mrp_to_dcm, principal_angle_between
 from .spacecraft.propulsion import G0
 
 
@@ -97,11 +97,7 @@ def angle_to_velocity_frame(sigma_BN: np.ndarray, r_N: np.ndarray, v_N: np.ndarr
     frame of ``r_N``, ``v_N``, per row (``4 atan |sigma_rel|``, accurate near 0)."""
     s = np.atleast_2d(np.asarray(sigma_BN, float))
     VN = velocity_frame(r_N, v_N)
-    out = np.empty(s.shape[0])
-    for i in range(s.shape[0]):
-        q = dcm_to_quaternion(mrp_to_dcm(s[i]) @ VN[i].T)
-        out[i] = 4.0 * math.atan(float(np.linalg.norm(q[1:] / (1.0 + q[0]))))
-    return out
+    return np.array([principal_angle_between(mrp_to_dcm(sigma), vn) for sigma, vn in zip(s, VN)])
 
 
 def rocket_delta_v(isp: float, m0: float, m1: float) -> float:
@@ -213,7 +209,7 @@ def history_from_states(model, t: np.ndarray, states: np.ndarray, depletion_velo
     cp = mcp / m[:, None]
     if depletion_velocity and model.tank is not None:
         cp = cp + _depletion_rate(model, y, m, c)
-    NB = np.transpose(_mrp_to_dcm_rows(y[:, 6:9]), (0, 2, 1))
+    NB = np.array([mrp_to_dcm(sigma).T for sigma in y[:, 6:9]])
     r_C = y[:, 0:3] + np.einsum("kij,kj->ki", NB, c)
     v_C = y[:, 3:6] + np.einsum("kij,kj->ki", NB, cp + np.cross(y[:, 9:12], c))
     rho = y[:, [e.offset for e in model.smds]] if model.smds else np.zeros((k, 0))
@@ -240,16 +236,6 @@ def _depletion_rate(model, y: np.ndarray, m: np.ndarray, c: np.ndarray) -> np.nd
     safe = np.where(total > 0.0, total, 1.0)
     src = sum((-(mj / safe) * flow)[:, None] * rj for mj, rj in parts)
     return (src + flow[:, None] * c) / m[:, None]
-
-
-def _mrp_to_dcm_rows(sigma: np.ndarray) -> np.ndarray:
-    """[BN] of MRP rows (k, 3) -> (k, 3, 3), the formula of :func:`~dyncompare.attitude.mrp_to_dcm`."""
-    s2 = np.sum(sigma * sigma, axis=1)
-    st = np.zeros((sigma.shape[0], 3, 3))
-    st[:, 0, 1], st[:, 0, 2], st[:, 1, 2] = -sigma[:, 2], sigma[:, 1], -sigma[:, 0]
-    st[:, 1, 0], st[:, 2, 0], st[:, 2, 1] = sigma[:, 2], -sigma[:, 1], sigma[:, 0]
-    st2 = st @ st
-    return np.eye(3) + (8.0 * st2 - 4.0 * (1.0 - s2)[:, None, None] * st) / ((1.0 + s2) ** 2)[:, None, None]
 
 
 def _check_mu(mu: float) -> None:

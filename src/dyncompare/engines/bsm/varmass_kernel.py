@@ -27,7 +27,7 @@ import numpy as np
 
 from ...jit import jit
 from ...orbits.gravity import point_mass_acceleration
-from .kernel import _cross, _dot, _inv3, _matmul, _matTvec, _matvec, _mrp_to_dcm
+from .kernel import _cross, _dot, _hub_derivatives, _matTvec, _matvec, _mrp_to_dcm, _schur_solve, post_step
 from .varmass_layout import *  # noqa: F403  (the named slots)
 
 
@@ -408,49 +408,13 @@ def _smd_terms(y, model, ws, omega, g_B):
 
 
 @jit(inline="always")
-def _solve(mats, vecs):
-    """``omega_dot = (D - C A^-1 B)^-1 (v_rot - C A^-1 v_tr)``, ``rddot_B = A^-1 (v_tr - B omega_dot)``."""
-    A, Bm, Cm, D = mats[M_A], mats[M_B], mats[M_C], mats[M_D]
-    Ainv, T1, T2, Sinv = mats[M_AINV], mats[M_T1], mats[M_T2], mats[M_SCHUR_INV]
-    v_tr, v_rot, tmp = vecs[V_TR], vecs[V_ROT], vecs[V_TMP]
-    rddot, wdot = vecs[V_RDDOT], vecs[V_WDOT]
-    _inv3(A, Ainv)
-    _matmul(Cm, Ainv, T1)
-    _matmul(T1, Bm, T2)
-    for i in range(3):
-        for j in range(3):
-            T2[i, j] = D[i, j] - T2[i, j]
-    _inv3(T2, Sinv)
-    _matvec(T1, v_tr, tmp)
-    for i in range(3):
-        tmp[i] = v_rot[i] - tmp[i]
-    _matvec(Sinv, tmp, wdot)
-    _matvec(Bm, wdot, tmp)
-    for i in range(3):
-        tmp[i] = v_tr[i] - tmp[i]
-    _matvec(Ainv, tmp, rddot)
-
-
-@jit(inline="always")
 def _derivatives(y, model, ws, ydot):
     """Hub derivatives, then every effector's (``rddot`` passed back through N)."""
     tank, pend, smds = model.tank, model.pend, model.smds
     mats, vecs = ws.mats, ws.vecs
     BN = mats[M_BN]
     rddot, wdot, tmp = vecs[V_RDDOT], vecs[V_WDOT], vecs[V_TMP]
-    s1, s2, s3 = y[Y_SIGMA], y[Y_SIGMA + 1], y[Y_SIGMA + 2]
-    q = s1 * s1 + s2 * s2 + s3 * s3
-    w1, w2, w3 = y[Y_OMEGA], y[Y_OMEGA + 1], y[Y_OMEGA + 2]
-    for i in range(3):
-        ydot[Y_R + i] = y[Y_V + i]
-    _matTvec(BN, rddot, tmp)
-    for i in range(3):
-        ydot[Y_V + i] = tmp[i]
-    ydot[Y_SIGMA] = 0.25 * ((1.0 - q + 2.0 * s1 * s1) * w1 + (2.0 * (s1 * s2 - s3)) * w2 + (2.0 * (s1 * s3 + s2)) * w3)
-    ydot[Y_SIGMA + 1] = 0.25 * ((2.0 * (s2 * s1 + s3)) * w1 + (1.0 - q + 2.0 * s2 * s2) * w2 + (2.0 * (s2 * s3 - s1)) * w3)
-    ydot[Y_SIGMA + 2] = 0.25 * ((2.0 * (s3 * s1 - s2)) * w1 + (2.0 * (s3 * s2 + s1)) * w2 + (1.0 - q + 2.0 * s3 * s3) * w3)
-    for i in range(3):
-        ydot[Y_OMEGA + i] = wdot[i]
+    _hub_derivatives(y, BN, rddot, wdot, tmp, ydot)
     _matvec(BN, tmp, rddot)  # the hub acceleration passed back through N, as the reference path does
     for k in range(tank.shape[0]):
         ydot[int(tank[k, T_OFFSET])] = ws.scalars[W_TANK_MDOT]
@@ -512,20 +476,9 @@ def rhs(t, y, args, ydot):
     _cross(c, tmp, tmp2)
     for i in range(3):
         v_rot[i] += tmp2[i] + hub[H_TAU_B + i]
-    _solve(mats, vecs)
+    _schur_solve(mats[M_A], mats[M_B], mats[M_C], mats[M_D], v_tr, v_rot, mats[M_AINV], mats[M_T1], mats[M_T2],
+                 mats[M_SCHUR_INV], tmp, vecs[V_RDDOT], vecs[V_WDOT])
     _derivatives(y, model, ws, ydot)
-
-
-@jit
-def post_step(y, args):
-    """MRP shadow switch (``|sigma| > 1``, strict) after a completed step; returns 1 if switched."""
-    q = y[Y_SIGMA] * y[Y_SIGMA] + y[Y_SIGMA + 1] * y[Y_SIGMA + 1] + y[Y_SIGMA + 2] * y[Y_SIGMA + 2]
-    if q > 1.0:
-        y[Y_SIGMA] = -y[Y_SIGMA] / q
-        y[Y_SIGMA + 1] = -y[Y_SIGMA + 1] / q
-        y[Y_SIGMA + 2] = -y[Y_SIGMA + 2] / q
-        return 1
-    return 0
 
 
 def propagate(bsm, y0: np.ndarray, dt: float, n_steps: int, record_every: int = 1):
