@@ -3,7 +3,9 @@
 :func:`run_case` is the only place engines are built from cases; the scenarios, the
 benchmark, the validation against Basilisk, the dt sweep and the scaling study all go
 through it (or through :func:`plan`, its build-only half). Basilisk's two engines are
-engines of this runner when the basilisk extra is installed.
+engines of this runner when the basilisk extra is installed. A
+:class:`~dyncompare.case.varmass.VarMassCase` gets the variable-mass engines of
+:mod:`dyncompare.engines.varmass_engines` (dispatch on the case type, in the two builders).
 """
 
 from __future__ import annotations
@@ -11,18 +13,27 @@ from __future__ import annotations
 from typing import Callable, Iterable
 
 from .case import Case, TimeGrid
+from .case.varmass import VarMassCase
 from .engines import Engine, PlannedRun, Trajectory
 
 
 def _bsm(case: Case) -> Engine:
     from .engines.bsm.engine import BsmEngine  # noqa: PLC0415
 
+    if isinstance(case, VarMassCase):
+        from .engines.varmass_engines import VarMassBsmEngine  # noqa: PLC0415
+
+        return VarMassBsmEngine(case)
     return BsmEngine(case)
 
 
 def _mujoco(case: Case) -> Engine:
     from .engines.mujoco.engine import MujocoMultibodyEngine, MujocoPointMassEngine  # noqa: PLC0415
 
+    if isinstance(case, VarMassCase):
+        from .engines.varmass_engines import VarMassMujocoEngine  # noqa: PLC0415
+
+        return VarMassMujocoEngine(case)
     return MujocoPointMassEngine(case) if case.translational_only else MujocoMultibodyEngine(case)
 
 

@@ -1,0 +1,211 @@
+"""scenarioCompareVariableMass: an orbit-raising burn of a depleting, sloshing spacecraft.
+
+A 1500 kg dry hub with a constant-volume tank whose 1500 kg of propellant is a non-sloshing
+load, a spherical pendulum and three spring-mass-dampers, all depleting in proportion to
+their masses, and a 445 N thruster firing along body z for 900 s from a velocity-aligned
+attitude (``use_thruster=False``: no thrust, the same mass flow as a leak). Our BSM
+(Basilisk's variable-mass back-substitution equations) and our MuJoCo model (the masses
+rewritten at every evaluation, the mass-rate terms as generalized forces) run the same
+:class:`~dyncompare.case.varmass.VarMassCase`. Two experiments give the causes of the
+differences: MuJoCo with the other gravity model, and the BSM without (or with) Basilisk's
+first-stage mass-flow lag.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+
+from .. import metrics
+from ..attitude import dcm_to_quaternion, quaternion_to_mrp
+from ..case import InitialState, TimeGrid, as_gravity
+from ..case.options import CHOICES, EngineOptions
+from ..case.varmass import VarMassCase
+from ..spacecraft.propulsion import series_spacecraft
+from ..varmass_metrics import burn_metrics, velocity_frame
+from . import common
+from .common import orbit_elements, require, require_true
+from .parameters import Param, common_parameters, validate
+
+NAME = "scenarioCompareVariableMass"
+
+#: the circular orbit of the series (argument of latitude 85.3 deg as the true anomaly); every
+#: step recorded: the slosh maxima of series.md are over every step (1 s samples miss 3 % of them)
+_ORBIT = {"eccentricity": 0.0, "arg_periapsis_deg": 0.0, "true_anomaly_deg": 85.3}
+PARAMETERS: list[Param] = [
+    dataclasses.replace(q, default=_ORBIT[q.name]) if q.name in _ORBIT else q
+    for q in common_parameters(dt=0.05, record_dt=0.05)
+] + [
+    Param("duration_s", 900.0, "s", "burn duration, a whole multiple of record_dt", low=0.0, low_open=True),
+    Param("use_thruster", True, kind="bool", doc="thrust on (False: no thrust, the same mass flow as a leak)"),
+    Param("first_stage_zero_flow", True, kind="bool",
+          doc="Basilisk's zero mass flow at the first derivative evaluation, on both engines"),
+    Param("mujoco_gravity", "per_body", kind="str", choices=CHOICES["mujoco_gravity"],
+          doc="MuJoCo's gravity: at every body's CoM (physical) or the field at the system CoM (the BSM's)"),
+]
+#: case label -> runtime-table row
+TIMED = {"main": lambda p: f"Variable-mass burn ({p['duration_s']:g} s, dt={p['dt']:g} s)"}
+TIMING_HEADER = "Case"
+#: the rounding of series.md's Basilisk figures (value, half a unit of its last digit)
+BASILISK_FIGURES = {
+    "propellant_depleted_fraction": (0.116351, 5e-7),
+    "wet_mass_change_fraction": (0.0581756, 5e-8),
+    "mass_final_kg": (2825.4733, 5e-5),
+    "semi_major_axis_rise_m": (243180.09, 5e-3),
+    "speed_change_m_s": (78.5907, 5e-5),
+    "rocket_delta_v_m_s": (137.54, 5e-3),
+    "angle_to_velocity_frame_rad": (0.7268, 5e-5),
+    "pitch_rate_retention": (0.710, 5e-4),
+    "max_abs_phi_rad": (0.0269, 5e-5),
+    "max_abs_theta_rad": (0.0276, 5e-5),
+}
+#: the mass budget: 18000 RK4 updates of five masses <= 1000 kg, 18000 x 5 x ulp(1000 kg) [kg]
+MASS_BUDGET_KG = 1e-8
+#: BSM vs MuJoCo with the same (uniform) gravity: the round-off floor over the burn [rad]
+SAME_MODEL_ATTITUDE_RAD = 1e-9
+
+
+def _check(p: dict[str, Any]) -> None:
+    n_rec = p["duration_s"] / p["record_dt"]
+    if abs(n_rec - round(n_rec)) > 1e-9 * max(1.0, n_rec) or round(n_rec) < 1:
+        raise ValueError(f"parameter 'duration_s' = {p['duration_s']!r} is invalid: expected a whole multiple "
+                         f"(>= 1) of record_dt = {p['record_dt']!r} s")
+
+
+def validate_parameters(**params: Any) -> dict[str, Any]:
+    """Defaults filled in and every value checked (``ValueError`` naming the parameter)."""
+    return validate(PARAMETERS, params, _check)
+
+
+def initial_state(p: dict[str, Any]) -> InitialState:
+    """The system CoM on the initial orbit, body z along v and y along r x v, omega = (0, n, 0)."""
+    r, v = common.initial_orbit_state(p["mu"], orbit_elements(p))
+    sigma = quaternion_to_mrp(dcm_to_quaternion(velocity_frame(r, v)[0]))
+    n = math.sqrt(p["mu"] / p["semi_major_axis_m"] ** 3)
+    return InitialState(r, v, sigma, np.array([0.0, n, 0.0]))
+
+
+def _case(p: dict[str, Any], *, gravity: str, lag: bool, engines=("bsm", "mujoco"), name="main") -> VarMassCase:
+    grid = TimeGrid.from_horizon(p["dt"], p["duration_s"], p["record_dt"], horizon_name="duration_s")
+    return VarMassCase(series_spacecraft(p["use_thruster"]), initial_state(p), grid, as_gravity(p["mu"]),
+                       engines=engines, name=name, first_stage_zero_flow=lag,
+                       options=EngineOptions(mujoco_gravity=gravity, mujoco_frame="com_relative"))
+
+
+def cases(p: dict[str, Any]) -> dict[str, VarMassCase]:
+    """One case: the burn (or the leak) on both engines."""
+    return {"main": _case(p, gravity=p["mujoco_gravity"], lag=p["first_stage_zero_flow"])}
+
+
+def experiment_cases(p: dict[str, Any], cases: dict) -> dict[str, VarMassCase]:
+    """MuJoCo with the other gravity model, the BSM with the other first-stage flow."""
+    other = next(g for g in CHOICES["mujoco_gravity"] if g != p["mujoco_gravity"])
+    return {"other_gravity": _case(p, gravity=other, lag=p["first_stage_zero_flow"], engines=("mujoco",),
+                                   name=f"MuJoCo, gravity {other}"),
+            "other_lag": _case(p, gravity=p["mujoco_gravity"], lag=not p["first_stage_zero_flow"], engines=("bsm",),
+                               name="BSM, other first-stage flow")}
+
+
+def expected_final_mass(p: dict[str, Any], case: VarMassCase) -> float:
+    """Initial mass minus the integral of the flow [kg]: with the lag, the first RK4 stage of
+    the first step (weight dt / 6) has no thruster flow."""
+    sc = case.spacecraft
+    missing = sc.thruster.mass_flow * case.grid.h / 6.0 if case.first_stage_zero_flow and sc.use_thruster else 0.0
+    return sc.wet_mass - sc.mass_flow * case.grid.tf + missing
+
+
+def summarize(p: dict[str, Any], cases: dict, trajectories: dict) -> dict[str, Any]:
+    """The series.md metrics per engine, the cross-engine differences and the experiments."""
+    main, runs = cases["main"], trajectories["main"]
+    isp = main.spacecraft.thruster.isp
+    h = {e: runs[e].extras["history"] for e in ("bsm", "mujoco")}
+    m_end = expected_final_mass(p, main)
+    att = metrics.attitude_difference(h["bsm"].sigma_BN, h["mujoco"].sigma_BN)
+    h_other = trajectories["other_gravity"]["mujoco"].extras["history"]
+    att_other = metrics.attitude_difference(h["bsm"].sigma_BN, h_other.sigma_BN)
+    m_lag = burn_metrics(trajectories["other_lag"]["bsm"].extras["history"], p["mu"], isp)
+    m = {e: burn_metrics(h[e], p["mu"], isp) for e in h}
+    return {
+        "n_samples": runs["bsm"].n_samples,
+        "tf_s": main.grid.tf,
+        "mass_flow_kg_s": main.spacecraft.mass_flow,
+        "bsm": m["bsm"],
+        "mujoco": m["mujoco"],
+        "mass_budget": {"expected_final_kg": m_end,
+                        **{f"{e}_residual_kg": float(runs[e].final.extras["history"].m_total[0] - m_end) for e in h}},
+        "cross_engine": {
+            "attitude_max_rad": float(att.max()),
+            "attitude_final_rad": float(att[-1]),
+            "mass_max_abs_kg": float(np.abs(h["bsm"].m_total - h["mujoco"].m_total).max()),
+            "tank_mass_max_abs_kg": float(np.abs(h["bsm"].m_tank - h["mujoco"].m_tank).max()),
+            "angle_to_velocity_frame_diff_rad": m["mujoco"]["angle_to_velocity_frame_rad"]
+            - m["bsm"]["angle_to_velocity_frame_rad"],
+        },
+        "experiments": {
+            "other_gravity": {"mujoco_gravity": cases["other_gravity"].options.mujoco_gravity,
+                              "attitude_max_rad": float(att_other.max()),
+                              "angle_to_velocity_frame_rad":
+                                  burn_metrics(h_other, p["mu"], isp)["angle_to_velocity_frame_rad"]},
+            "other_lag": {"first_stage_zero_flow": cases["other_lag"].first_stage_zero_flow,
+                          **{f"{k}_change": m_lag[k] - m["bsm"][k] for k in
+                             ("propellant_used_kg", "semi_major_axis_rise_m", "speed_change_m_s",
+                              "angle_to_velocity_frame_rad")}},
+        },
+    }
+
+
+def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
+    """Figures ``orbit``, ``fuelMass``, ``rate``, ``slosh``, ``attDiff``."""
+    from .compare_variable_mass_figures import plot_results
+
+    runs = trajectories["main"]
+    return plot_results(p["mu"], runs["bsm"].extras["history"], runs["mujoco"].extras["history"],
+                        trajectories["other_gravity"]["mujoco"].extras["history"],
+                        summary["experiments"]["other_gravity"]["mujoco_gravity"])
+
+
+def at_defaults(p: dict[str, Any]) -> bool:
+    """True when every parameter that changes the physics has its default."""
+    skip = {"results_dir", "save_timing", "timing_trials", "mujoco_gravity"}
+    return all(p[q.name] == q.default for q in PARAMETERS if q.name not in skip)
+
+
+def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
+    """The physics checks (``CheckFailed`` naming the check, the value and the bound).
+
+    * mass budget: each engine's final mass is the initial mass minus the integral of the
+      flow to :data:`MASS_BUDGET_KG` (round-off of 18000 RK4 updates), and the engines' mass
+      histories are identical (the same depletion law, the same arithmetic);
+    * the rocket equation bounds the speed gain (thrust on): 0 < speed change < delta-v;
+    * with the same (uniform) gravity the engines' attitudes agree to
+      :data:`SAME_MODEL_ATTITUDE_RAD`, so a larger per-body difference is the gravity model;
+    * at the defaults our BSM reproduces series.md's Basilisk figures to the digits they are
+      quoted to (:data:`BASILISK_FIGURES`; the 1e-9 agreement with a live Basilisk run is the
+      validation tests').
+    """
+    for e in ("bsm", "mujoco"):
+        require(f"{e} mass budget [kg]", abs(summary["mass_budget"][f"{e}_residual_kg"]), MASS_BUDGET_KG)
+    cross = summary["cross_engine"]
+    same = cross["mass_max_abs_kg"] == 0.0 and cross["tank_mass_max_abs_kg"] == 0.0
+    require_true("BSM vs MuJoCo mass identical", same, f"max |dm| {cross['mass_max_abs_kg']!r} kg")
+    if p["use_thruster"]:
+        for e in ("bsm", "mujoco"):
+            b = summary[e]
+            require(f"{e} speed change below the rocket delta-v [m/s]", b["speed_change_com_m_s"],
+                    b["rocket_delta_v_m_s"], above=0.0)
+    uniform = cross["attitude_max_rad"] if p["mujoco_gravity"] == "uniform" \
+        else summary["experiments"]["other_gravity"]["attitude_max_rad"]
+    require("BSM vs MuJoCo, uniform gravity, attitude [rad]", uniform, SAME_MODEL_ATTITUDE_RAD)
+    if at_defaults(p):
+        for key, (want, tol) in BASILISK_FIGURES.items():
+            require(f"BSM {key} vs Basilisk {want}", abs(summary["bsm"][key] - want), tol)
+        require("BSM CoM shift z vs Basilisk 0.02856 m", abs(summary["bsm"]["com_shift_B_m"][2] - 0.02856), 5e-6)
+    expected = int(round(summary["tf_s"] / p["record_dt"])) + 1
+    require_true("sample count", summary["n_samples"] == expected,
+                 f"{summary['n_samples']} samples, expected {expected}")
+
+
+run, bench = common.entry_points(__name__)
