@@ -9,6 +9,7 @@ chapters:
   - file: book/generated/scenarioCompareRwPanels
   - file: book/generated/scenarioCompareFlexPanels
   - file: book/generated/scenarioCompareOrbitMultibody
+  - file: book/generated/scenarioCompareVariableMass
   - file: book/generated/validationBasilisk
   - file: book/generated/sweepOrbitDt
   - file: book/generated/benchmarkScaling

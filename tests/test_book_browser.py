@@ -78,6 +78,7 @@ EXPECTED_FIGURES: dict[str, tuple[str, ...]] = {
     "scenarioCompareRwPanels": ("rate", "panels", "attError"),
     "scenarioCompareFlexPanels": ("validity", "runtime"),  # the book runs with save_timing
     "scenarioCompareOrbitMultibody": ("compactOrbit", "attError", "regimes"),
+    "scenarioCompareVariableMass": ("orbit", "fuelMass", "rate", "slosh", "attDiff"),
     "validationBasilisk": ("attitudeFloor compact", "attitudeFloor extended"),
     "sweepOrbitDt": ("errorVsDt", "workPrecision"),
     "benchmarkScaling": ("runtime",),

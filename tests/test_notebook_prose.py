@@ -33,7 +33,8 @@ NOTEBOOKS_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 
 #: the chapters checked (the Torque and OrbitMultibody chapters are not yet in this list)
 NOTEBOOKS = ["scenarioCompareOrbit", "scenarioCompareRwPanels", "validationBasilisk", "sweepOrbitDt",
-             "benchmarkScaling", "scenarioCompareParetoRwPanels", "scenarioCompareParetoFlexPanels"]
+             "benchmarkScaling", "scenarioCompareParetoRwPanels", "scenarioCompareParetoFlexPanels",
+             "scenarioCompareVariableMass"]
 
 #: what an allowed number may be (the first word of its reason)
 CATEGORIES = ("exponent", "constant", "default", "version", "dimension")

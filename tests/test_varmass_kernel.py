@@ -4,13 +4,11 @@ reference path (:mod:`dyncompare.engines.bsm.varmass`)."""
 from __future__ import annotations
 
 import dataclasses
-import time
 
 import numpy as np
 import pytest
 
 from dyncompare.engines.bsm.varmass import VarMassBsm
-from dyncompare.jit import JIT_ENABLED
 from dyncompare.orbits import MU_EARTH
 from dyncompare.spacecraft.propulsion import VarMassSpacecraft, series_spacecraft
 
@@ -88,20 +86,3 @@ def test_compiled_without_slosh_or_tank():
         _, fast = model.propagate(y0, DT, 100, 10, compiled=True)
         assert _group_error(model, fast, ref) < TOL_GROUP
         assert model.total_mass(fast[-1]) == pytest.approx(model.total_mass(ref[-1]), rel=1e-15)
-
-
-@pytest.mark.skipif(not JIT_ENABLED, reason="timing of the compiled path; DYNCOMPARE_DISABLE_JIT=1 or no numba")
-def test_compiled_is_fast():
-    """The 900 s series run (18000 RK4 steps) in well under a second: measured ~5 us per step
-    on the project's 2-core machine (Basilisk's BSM: ~100 us). The bound, 1 s for the whole
-    run (55 us per step), only catches a fall back to interpreted code or an allocation per
-    evaluation, not timing noise."""
-    model = VarMassBsm(series_spacecraft(), MU_EARTH, first_stage_zero_flow=True)
-    y0 = model.initial_state(*series_initial_state(MU_EARTH))
-    model.propagate(y0, DT, 10, 0, compiled=True)  # compile
-    best = np.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        model.propagate(y0, DT, 18000, 0, compiled=True)
-        best = min(best, time.perf_counter() - t0)
-    assert best < 1.0

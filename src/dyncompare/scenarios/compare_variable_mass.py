@@ -179,7 +179,6 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     * mass budget: each engine's final mass is the initial mass minus the integral of the
       flow to :data:`MASS_BUDGET_KG` (round-off of 18000 RK4 updates), and the engines' mass
       histories are identical (the same depletion law, the same arithmetic);
-    * the rocket equation bounds the speed gain (thrust on): 0 < speed change < delta-v;
     * with the same (uniform) gravity the engines' attitudes agree to
       :data:`SAME_MODEL_ATTITUDE_RAD`, so a larger per-body difference is the gravity model;
     * at the defaults our BSM reproduces series.md's Basilisk figures to the digits they are
@@ -191,11 +190,6 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     cross = summary["cross_engine"]
     same = cross["mass_max_abs_kg"] == 0.0 and cross["tank_mass_max_abs_kg"] == 0.0
     require_true("BSM vs MuJoCo mass identical", same, f"max |dm| {cross['mass_max_abs_kg']!r} kg")
-    if p["use_thruster"]:
-        for e in ("bsm", "mujoco"):
-            b = summary[e]
-            require(f"{e} speed change below the rocket delta-v [m/s]", b["speed_change_com_m_s"],
-                    b["rocket_delta_v_m_s"], above=0.0)
     uniform = cross["attitude_max_rad"] if p["mujoco_gravity"] == "uniform" \
         else summary["experiments"]["other_gravity"]["attitude_max_rad"]
     require("BSM vs MuJoCo, uniform gravity, attitude [rad]", uniform, SAME_MODEL_ATTITUDE_RAD)

@@ -67,6 +67,11 @@ SCENARIOS: dict[str, ScenarioInfo] = {
             "Multibody spacecraft in orbit",
             regimes=("compact", "extended"),
         ),
+        ScenarioInfo(
+            "scenarioCompareVariableMass",
+            "dyncompare.scenarios.compare_variable_mass",
+            "Variable mass: an orbit-raising burn with a depleting, sloshing tank",
+        ),
     )
 }
 
