@@ -435,7 +435,7 @@ def _derivatives(y, model, ws, ydot):
 
 
 # ---------------------------------------------------------------------- kernels
-@jit
+@jit(nrt=False)
 def rhs(t, y, args, ydot):
     """Variable-mass BSM derivative evaluation (``docs/design/variable_mass.md``), compiled."""
     model, ws = args
