@@ -434,8 +434,14 @@ def test_argument_checks():
         _on(case, -1.0, R0, V0, OMEGA0, 0.1, 1, 1)
     uniform = dataclasses.replace(case, options=case.options.replace(mujoco_gravity="uniform"))
     for build in (B.build_spacecraft, B.build_mjscene):
-        with pytest.raises(ValueError, match="options.*mujoco_gravity=uniform"):
+        if build is B.build_mjscene:
+            with pytest.raises(ValueError, match="options.*mujoco_gravity=uniform"):
+                build(uniform)
+        else:  # the MuJoCo options do not concern Basilisk's BSM
             build(uniform)
+    gg = dataclasses.replace(case, options=case.options.replace(bsm_gravity_gradient="bodies"))
+    with pytest.raises(ValueError, match="options.*bsm_gravity_gradient=bodies"):
+        B.build_spacecraft(gg)
     run = B.build_mjscene_point_mass(_point_mass_case(10.0, 1, 1))
     run.execute()
     with pytest.raises(RuntimeError):

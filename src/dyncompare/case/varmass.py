@@ -19,8 +19,8 @@ from .inputs import Inputs
 from .options import EngineOptions
 from .state import InitialState
 
-#: engines a variable-mass case can be run on (Basilisk's is run by the validation helpers)
-VARMASS_ENGINES = ("bsm", "mujoco")
+#: engines a variable-mass case can be run on (Basilisk has its BSM only: basilisk_bsm)
+VARMASS_ENGINES = ("bsm", "mujoco", "basilisk_bsm")
 #: cost per RK4 step of the compiled paths [s], a generous bound of the measured ~10 us (BSM)
 #: and ~40 us (MuJoCo) on the 2-core reference machine, for the budget check only
 VARMASS_STEP_COST_S = {"bsm": 20.0e-6, "mujoco": 80.0e-6}

@@ -200,13 +200,23 @@ def _grid(dt: float, n_steps: int, record_every: int) -> _Grid:
     return _Grid(dt_ns, int(n_steps), int(record_every))
 
 
-def _case_grid(case: Case, grid: TimeGrid | None) -> _Grid:
+#: the engine options each Basilisk build models (only their defaults: Basilisk has no switches)
+_MODELLED_OPTIONS = {"basilisk_mjscene": ("mujoco_gravity", "mujoco_frame"),
+                     "basilisk_bsm": ("bsm_gravity_gradient",), "basilisk_nhinged": ("bsm_gravity_gradient",),
+                     "basilisk_ndof": ("bsm_gravity_gradient",)}
+
+
+def _case_grid(case: Case, grid: TimeGrid | None, engine: str) -> _Grid:
     """The grid of a Basilisk build of ``case`` (``grid`` or the case's), in nanoseconds.
-    Every builder starts here, so a case whose engine options are not the defaults is
-    refused here: Basilisk's engines have no such switches."""
-    if not case.options.is_default:
-        raise ValueError(f"options = ({case.options.describe()}) is invalid for Basilisk's engines: they model only "
-                         "the defaults (mujoco_gravity=per_body, mujoco_frame=inertial, bsm_gravity_gradient=none)")
+    Every builder starts here, so a case whose options for this kind of engine are not the
+    defaults is refused here: Basilisk's engines have no such switches (the MuJoCo options do
+    not concern its BSM, nor the BSM's its MJScene)."""
+    default = type(case.options)()
+    changed = [f"{n}={getattr(case.options, n)}" for n in _MODELLED_OPTIONS[engine]
+               if getattr(case.options, n) != getattr(default, n)]
+    if changed:
+        raise ValueError(f"options = ({', '.join(changed)}) is invalid for {engine}: Basilisk models only the "
+                         f"defaults ({', '.join(f'{n}={getattr(default, n)}' for n in _MODELLED_OPTIONS[engine])})")
     g = case.grid if grid is None else grid
     return _grid(g.dt, g.n_steps, g.record_every)
 
@@ -459,7 +469,7 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
     """
     if engine not in CHAIN_EFFECTORS:
         raise ValueError(f"engine = {engine!r} is invalid: expected one of {', '.join(CHAIN_EFFECTORS)}")
-    grid = _case_grid(case, grid)
+    grid = _case_grid(case, grid, engine)
     sc, mu, init = case.spacecraft, case.mu, case.initial
     translational_only = case.translational_only
     if wheel_transverse not in ("factory", "description"):
@@ -832,7 +842,7 @@ def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _Is
     """
     if case.translational_only:
         return build_mjscene_point_mass(case, grid)
-    grid_ns = _case_grid(case, grid)
+    grid_ns = _case_grid(case, grid, "basilisk_mjscene")
     sc, mu, init = case.spacecraft, case.mu, case.initial
     u = _constant_inputs(case, "basilisk_mjscene", hinge_torque=False)
     n_w, n_p = len(sc.wheels), len(sc.panels)
@@ -983,7 +993,7 @@ def build_mjscene_point_mass(case: Case, grid: TimeGrid | None = None) -> Basili
     CoM site. Parameters are those of :func:`build_spacecraft`.
     """
     time_grid = grid
-    grid = _case_grid(case, time_grid)
+    grid = _case_grid(case, time_grid, "basilisk_mjscene")
     mu = case.mu
     r0, v0 = case.initial.r_CN_N, case.initial.v_CN_N
     hub = case.spacecraft.hub

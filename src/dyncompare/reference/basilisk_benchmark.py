@@ -51,6 +51,16 @@ def timed_cases(params: dict[str, dict[str, Any]] | None = None) -> list[tuple[s
     return out
 
 
+def _engines(case) -> dict[str, str]:
+    """Column key -> engine run for ``case``: chains have Basilisk's two BSM builds; a
+    variable-mass case has no MJScene model (Basilisk's is a scaffold: its column shows "-")."""
+    from ..case.varmass import VarMassCase  # noqa: PLC0415
+
+    if isinstance(case, VarMassCase):
+        return {"bsm": "bsm", "basilisk_bsm": "basilisk_bsm", "mujoco": "mujoco"}
+    return CHAIN_ENGINES if case.spacecraft.chains else {e: e for e in ENGINES}
+
+
 def run_benchmark(trials: int = 5, results_dir=None, params: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
     """Time every case of :func:`timed_cases` and write ``basilisk_runtime.csv`` and
     ``basilisk_runtime.json``.
@@ -60,14 +70,15 @@ def run_benchmark(trials: int = 5, results_dir=None, params: dict[str, dict[str,
     rows = []
     out = {"trials": trials, "machine": machine_description(), "cases": {}}
     for name, case in timed_cases(params):
-        engines = CHAIN_ENGINES if case.spacecraft.chains else {e: e for e in ENGINES}
-        runs = {key: plan(case, e, record=False) for key, e in engines.items()}
+        runs = {key: plan(case, e, record=False) for key, e in _engines(case).items()}
         med = time_interleaved({e: r.execute for e, r in runs.items()}, trials)
         ratio_bsm = med["basilisk_bsm"] / med["bsm"]
-        ratio_mj = med["basilisk_mjscene"] / med["mujoco"]
-        entry = {**{f"{k}_s": v for k, v in med.items()}, "speedup_bsm": ratio_bsm, "speedup_mujoco": ratio_mj}
-        row = [name, f"{med['bsm']:.4f}", f"{med['basilisk_bsm']:.4f}", f"{med['mujoco']:.4f}",
-               f"{med['basilisk_mjscene']:.4f}", f"{ratio_bsm:.2f}", f"{ratio_mj:.2f}", "-", "-"]
+        entry = {**{f"{k}_s": v for k, v in med.items()}, "speedup_bsm": ratio_bsm}
+        row = [name, f"{med['bsm']:.4f}", f"{med['basilisk_bsm']:.4f}", f"{med['mujoco']:.4f}", "-",
+               f"{ratio_bsm:.2f}", "-", "-", "-"]
+        if "basilisk_mjscene" in med:
+            entry["speedup_mujoco"] = ratio_mj = med["basilisk_mjscene"] / med["mujoco"]
+            row[4], row[6] = f"{med['basilisk_mjscene']:.4f}", f"{ratio_mj:.2f}"
         if "basilisk_ndof" in med:
             entry["speedup_ndof"] = med["basilisk_ndof"] / med["bsm"]
             entry["steps"] = case.grid.n_steps

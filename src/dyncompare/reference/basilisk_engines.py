@@ -37,11 +37,23 @@ class BasiliskEngine:
     def __init__(self, kind: str, case: Case):
         if kind not in KINDS:
             raise ValueError(f"engine = {kind!r} is invalid: expected one of {', '.join(map(repr, KINDS))}")
+        from ..case.varmass import VarMassCase  # noqa: PLC0415
+
+        if isinstance(case, VarMassCase) and kind != "basilisk_bsm":
+            raise ValueError(f"engine = {kind!r} is invalid for a variable-mass case: Basilisk models it with its "
+                             "BSM only (basilisk_bsm); its MuJoCo side is a scaffold")
         self.name = kind
         self.case = case
 
     def build(self, grid: TimeGrid | None = None):
-        """The Basilisk run of the case on ``grid`` (default the case's), initialised, not run."""
+        """The Basilisk run of the case on ``grid`` (default the case's), initialised, not run.
+        A variable-mass case has Basilisk's BSM only (:mod:`.basilisk_varmass`)."""
+        from ..case.varmass import VarMassCase  # noqa: PLC0415
+
+        if isinstance(self.case, VarMassCase):
+            from .basilisk_varmass import build_varmass  # noqa: PLC0415
+
+            return build_varmass(self.case, grid)
         if self.name == "basilisk_mjscene":
             return basilisk.build_mjscene(self.case, grid)
         return basilisk.build_spacecraft(self.case, grid, engine=self.name)
