@@ -64,7 +64,7 @@ def test_runner_engines_are_the_models():
 
 @pytest.mark.parametrize("change, word", [
     ({"spacecraft": Spacecraft(Hub(100.0, np.eye(3)))}, "VarMassSpacecraft"),
-    ({"engines": ("bsm", "basilisk_bsm")}, "engines"),
+    ({"engines": ("bsm", "basilisk_mjscene")}, "engines"),
     ({"integrator": "rk2"}, "integrator"),
 ])
 def test_varmass_case_refuses(change, word):
