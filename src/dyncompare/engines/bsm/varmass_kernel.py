@@ -148,11 +148,14 @@ def _mass_rates(y, model, ws, first):
     the workspace; returns the system mass rate [kg/s]."""
     hub, tank, pend, smds = model.hub, model.tank, model.pend, model.smds
     flow = hub[H_LEAK]
-    if hub[H_THRUST_ON] != 0.0 and not (first and hub[H_LAG] != 0.0):
-        flow += hub[H_THRUSTER_FLOW]
+    if hub[H_THRUST_ON] != 0.0:
+        if (not first) or hub[H_LAG] == 0.0:
+            flow += hub[H_THRUSTER_FLOW]
     if tank.shape[0] == 0:
         return 0.0
-    m_T = max(y[int(tank[0, T_OFFSET])], 0.0)
+    m_T = y[int(tank[0, T_OFFSET])]
+    if m_T < 0.0:
+        m_T = 0.0
     total = m_T
     for k in range(pend.shape[0]):
         total += y[int(pend[k, P_OFFSET]) + 4]
@@ -177,7 +180,7 @@ def _mass_properties(y, model, ws, mdot_sc):
     mats, vecs = ws.mats, ws.vecs
     c, cp = vecs[V_C], vecs[V_CP]
     inertia, inertia_p = mats[M_INERTIA], mats[M_INERTIA_P]
-    r, rp, lp = vecs[V_R], vecs[V_RP], vecs[V_LP]
+    r, rp, l, lp = vecs[V_R], vecs[V_RP], vecs[V_L], vecs[V_LP]
     m = hub[H_MASS]
     for i in range(3):
         c[i] = 0.0
@@ -186,7 +189,9 @@ def _mass_properties(y, model, ws, mdot_sc):
             inertia[i, j] = hub[H_INERTIA + 3 * i + j]
             inertia_p[i, j] = 0.0
     for k in range(tank.shape[0]):
-        m_T = max(y[int(tank[k, T_OFFSET])], 0.0)
+        m_T = y[int(tank[k, T_OFFSET])]
+        if m_T < 0.0:
+            m_T = 0.0
         R = tank[k, T_RADIUS]
         for i in range(3):
             r[i] = tank[k, T_R + i]
@@ -196,9 +201,14 @@ def _mass_properties(y, model, ws, mdot_sc):
         for i in range(3):
             inertia[i, i] += 0.4 * m_T * R * R
     for k in range(pend.shape[0]):
-        m_P, cf, sf, ct, st = _pend_geometry(pend[k], y, r, lp)
+        m_P, cf, sf, ct, st = _pend_geometry(pend[k], y, l, lp)
+        trig = ws.pend[k, PW_TRIG : PW_TRIG + 4]
+        trig[0] = cf
+        trig[1] = sf
+        trig[2] = ct
+        trig[3] = st
         for i in range(3):
-            r[i] += pend[k, P_D + i]
+            r[i] = l[i] + pend[k, P_D + i]
         m += m_P
         _add_point_mass(m_P, r, lp, c, cp, inertia, inertia_p)
     for k in range(smds.shape[0]):
@@ -257,6 +267,8 @@ def _tank_terms(model, ws, omega, dyn_mdot):
     """The tank's depletion torque ``-[I_T]' omega`` (zero when ``dyn_mdot`` is 0)."""
     hub, tank = model.hub, model.tank
     v_rot = ws.vecs[V_ROT]
+    if dyn_mdot == 0.0:  # update_only: the term is zero
+        return
     for k in range(tank.shape[0]):
         R = tank[k, T_RADIUS]
         r = tank[k, T_R : T_R + 3]
@@ -288,7 +300,9 @@ def _pendulum_terms(y, model, ws, omega, g_B):
         w = ws.pend[k]
         o = int(row[P_OFFSET])
         phid, thd = y[o + 2], y[o + 3]
-        m, cf, sf, ct, st = _pend_geometry(row, y, l, lp)
+        # l, l' and the angles' cosines and sines as the mass properties left them
+        m = y[o + 4]
+        cf, sf, ct, st = w[PW_TRIG], w[PW_TRIG + 1], w[PW_TRIG + 2], w[PW_TRIG + 3]
         L = row[P_LENGTH]
         L2 = L * L
         dd = row[P_DAMPING]

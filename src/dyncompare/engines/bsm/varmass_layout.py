@@ -76,7 +76,7 @@ V_TMP2 = 7
 V_TMP3 = 8
 V_RDDOT = 9  # rddot_B (after the solve: passed back through N)
 V_WDOT = 10
-V_L = 11  # pendulum: l
+V_L = 11  # pendulum: l (left by the mass properties for the pendulum's terms)
 V_LP = 12  # pendulum: l'
 V_R = 13  # effector point r_j
 V_RP = 14  # its rate r_j'
@@ -97,7 +97,8 @@ PW_A_TH = 7  # a_theta (3)
 PW_B_TH = 10  # b_theta (3)
 PW_C_TH = 13
 PW_MDOT = 14  # the pendulum's mass rate [kg/s]
-PEND_WORK = 15
+PW_TRIG = 15  # cos phi, sin phi, cos theta, sin theta of the current evaluation (4)
+PEND_WORK = 19
 
 # workspace: spring-mass-damper terms (one row each) ----------------------------------------
 SW_B = 0  # b = p x r (3); a = -p
