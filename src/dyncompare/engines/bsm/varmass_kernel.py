@@ -107,6 +107,9 @@ def workspace(model: VarMassModel) -> VarMassWorkspace:
 
 
 # ---------------------------------------------------------------------- helpers
+# The 3-vector helpers and the two small ones below are inlined; the effector and hub
+# blocks are compiled as functions of their own and called: fully inlined into ``rhs`` the
+# evaluation measured ~30 % slower (one very large function optimizes worse).
 @jit(inline="always")
 def _pend_geometry(row, y, l, lp):
     """Bob position ``l`` and its B-frame rate ``l'`` from the pivot; returns
@@ -142,7 +145,7 @@ def _add_point_mass(m, r, rp, mc, mcp, inertia, inertia_p):
             inertia_p[i, j] -= m * (rp[i] * r[j] + r[i] * rp[j] - (2.0 * rpr if i == j else 0.0))
 
 
-@jit(inline="always")
+@jit
 def _mass_rates(y, model, ws, first):
     """Split the flow over the propellant masses in proportion to their current masses into
     the workspace; returns the system mass rate [kg/s]."""
@@ -172,7 +175,7 @@ def _mass_rates(y, model, ws, first):
     return -flow
 
 
-@jit(inline="always")
+@jit
 def _mass_properties(y, model, ws, mdot_sc):
     """System mass; writes c (``V_C``), c' with Basilisk's ``-mdot c / m^2`` (``V_CP``), [I]
     (``M_INERTIA``) and [I'] (``M_INERTIA_P``)."""
@@ -226,7 +229,7 @@ def _mass_properties(y, model, ws, mdot_sc):
     return m
 
 
-@jit(inline="always")
+@jit
 def _hub_rows(omega, m, mdot_sc, vecs, mats):
     """``A = m I``, ``B = -m c~``, ``C = m c~``, ``D = [I]``; the velocity-product and
     mass-rate terms of ``v_tr``, ``-omega x [I] omega - [I'] omega`` of ``v_rot``."""
@@ -262,7 +265,7 @@ def _hub_rows(omega, m, mdot_sc, vecs, mats):
         v_rot[i] = -tmp2[i] - tmp[i]
 
 
-@jit(inline="always")
+@jit
 def _tank_terms(model, ws, omega, dyn_mdot):
     """The tank's depletion torque ``-[I_T]' omega`` (zero when ``dyn_mdot`` is 0)."""
     hub, tank = model.hub, model.tank
@@ -284,7 +287,7 @@ def _tank_terms(model, ws, omega, dyn_mdot):
             v_rot[i] -= acc
 
 
-@jit(inline="always")
+@jit
 def _pendulum_terms(y, model, ws, omega, g_B):
     """The spherical pendulum: ``a, b, c`` of phi and theta into ``ws.pend`` and its blocks."""
     pend = model.pend
@@ -380,7 +383,7 @@ def _pendulum_terms(y, model, ws, omega, g_B):
             v_rot[i] += -m * (tmp2[i] + L * tmp3[i])
 
 
-@jit(inline="always")
+@jit
 def _smd_terms(y, model, ws, omega, g_B):
     """Every spring-mass-damper: ``b = p x r`` and ``c`` into ``ws.smd`` and its blocks."""
     smds = model.smds
@@ -421,7 +424,7 @@ def _smd_terms(y, model, ws, omega, g_B):
             v_rot[i] += -m * tmp2[i] + m * c * b[i]
 
 
-@jit(inline="always")
+@jit
 def _derivatives(y, model, ws, ydot):
     """Hub derivatives, then every effector's (``rddot`` passed back through N)."""
     tank, pend, smds = model.tank, model.pend, model.smds
