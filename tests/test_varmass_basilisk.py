@@ -147,3 +147,29 @@ def test_burn_without_the_lag(burn):
                 "pitch_rate_retention"):
         assert _rel(ours_now[key], bsk_now[key]) < TOL_BURN_REL, key
     assert abs(ours_now["angle_to_velocity_frame_hub_rad"] - bsk_now["angle_to_velocity_frame_hub_rad"]) < 1e-9
+
+
+def test_leak_variant_matches_basilisk():
+    """``use_thruster=False``: the same flow as a leak and no thrust, 900 s. Without thrust
+    the pendulum has no restoring force and swings over (phi passes 4 pi); the physical
+    state still agrees with Basilisk to round-off: masses exactly, the CoM in B over the
+    whole run (measured 9e-12 m; bound 1e-9 m) and the attitude (measured 2.4e-11 rad;
+    bound 1e-9 rad). Basilisk's logged phi, theta are not compared: after phi passes 2 pi
+    (its sphericalPendulum wraps phi and theta by 2 pi from inside its mass-property update)
+    they no longer give the bob position its own CoM holds."""
+    from dyncompare.attitude import relative_principal_angle
+    from dyncompare.varmass_metrics import history_from_states
+
+    from varmass_helpers import basilisk_history
+
+    sc = series_spacecraft(use_thruster=False)
+    r, v, sigma, omega = series_initial_state(MU_EARTH)
+    hb = basilisk_history(run_basilisk(sc, r, v, sigma, omega, MU_EARTH, DT, N_BURN, 20, slosh_history=True), sc)
+    model = VarMassBsm(sc, MU_EARTH)
+    t, s = model.propagate(model.initial_state(r, v, sigma, omega), DT, N_BURN, 20, compiled=True)
+    h = history_from_states(model, t, s)
+    assert np.abs(h.m_total - hb.m_total).max() < TOL_MASS
+    assert np.abs(h.c_B - hb.c_B).max() < 1e-9
+    assert relative_principal_angle(h.sigma_BN, hb.sigma_BN).max() < 1e-9
+    assert np.abs(h.omega_BN_B - hb.omega_BN_B).max() < 1e-12
+    assert np.abs(s[:, model.pendulum.offset]).max() > 4.0 * np.pi  # the pendulum did swing over
