@@ -154,9 +154,11 @@ def test_leak_variant_matches_basilisk():
     the pendulum has no restoring force and swings over (phi passes 4 pi); the physical
     state still agrees with Basilisk to round-off: masses exactly, the CoM in B over the
     whole run (measured 9e-12 m; bound 1e-9 m) and the attitude (measured 2.4e-11 rad;
-    bound 1e-9 rad). Basilisk's logged phi, theta are not compared: after phi passes 2 pi
-    (its sphericalPendulum wraps phi and theta by 2 pi from inside its mass-property update)
-    they no longer give the bob position its own CoM holds."""
+    bound 1e-9 rad). The pendulum angles are not compared: Basilisk's sphericalPendulum
+    changes chart after a step where |cos theta| < sqrt(2)/2 (``modifyStates``: P0 re-defined
+    along the bob, phi = theta = 0, rates converted; here first at t = 53.2 s), ours keeps
+    the fixed P0 chart (singular only at cos theta = 0; here |theta| <= 1.14 rad), so the
+    same bob has other angles."""
     from dyncompare.attitude import relative_principal_angle
     from dyncompare.varmass_metrics import history_from_states
 
@@ -173,3 +175,4 @@ def test_leak_variant_matches_basilisk():
     assert relative_principal_angle(h.sigma_BN, hb.sigma_BN).max() < 1e-9
     assert np.abs(h.omega_BN_B - hb.omega_BN_B).max() < 1e-12
     assert np.abs(s[:, model.pendulum.offset]).max() > 4.0 * np.pi  # the pendulum did swing over
+    assert np.abs(s[:, model.pendulum.offset + 1]).max() > np.pi / 4.0 >= np.abs(hb.theta).max()  # the charts
