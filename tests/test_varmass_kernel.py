@@ -92,10 +92,10 @@ def test_compiled_without_slosh_or_tank():
 
 @pytest.mark.skipif(not JIT_ENABLED, reason="timing of the compiled path; DYNCOMPARE_DISABLE_JIT=1 or no numba")
 def test_compiled_is_fast():
-    """The 900 s series run (18000 RK4 steps) in well under a second: measured ~5 us per step
-    on the project's 2-core machine (Basilisk's BSM: ~100 us). The bound, 1 s for the whole
-    run (55 us per step), only catches a fall back to interpreted code or an allocation per
-    evaluation, not timing noise."""
+    """The 900 s series run (18000 RK4 steps) in well under a second: measured 3.5 us per step
+    on the project's 2-core machine (6 us under load; Basilisk's BSM 46-100 us). The bound,
+    1 s for the whole run (55 us per step), only catches a fall back to interpreted code or an
+    allocation per evaluation, not timing noise."""
     model = VarMassBsm(series_spacecraft(), MU_EARTH, first_stage_zero_flow=True)
     y0 = model.initial_state(*series_initial_state(MU_EARTH))
     model.propagate(y0, DT, 10, 0, compiled=True)  # compile
