@@ -9,9 +9,12 @@ chapters:
   - file: book/generated/scenarioCompareRwPanels
   - file: book/generated/scenarioCompareFlexPanels
   - file: book/generated/scenarioCompareOrbitMultibody
+  - file: book/generated/scenarioCompareVariableMass
   - file: book/generated/validationBasilisk
   - file: book/generated/sweepOrbitDt
   - file: book/generated/benchmarkScaling
+  - file: book/generated/scenarioCompareParetoRwPanels
+  - file: book/generated/scenarioCompareParetoFlexPanels
   - file: book/overview
   - file: book/conventions
   - file: book/equations

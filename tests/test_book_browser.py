@@ -78,9 +78,14 @@ EXPECTED_FIGURES: dict[str, tuple[str, ...]] = {
     "scenarioCompareRwPanels": ("rate", "panels", "attError"),
     "scenarioCompareFlexPanels": ("validity", "runtime"),  # the book runs with save_timing
     "scenarioCompareOrbitMultibody": ("compactOrbit", "attError", "regimes"),
+    "scenarioCompareVariableMass": ("orbit", "fuelMass", "rate", "slosh", "attDiff"),
     "validationBasilisk": ("attitudeFloor compact", "attitudeFloor extended"),
     "sweepOrbitDt": ("errorVsDt", "workPrecision"),
     "benchmarkScaling": ("runtime",),
+    "scenarioCompareParetoRwPanels": ("pareto", "frontier", "paretoPosition", "frontierPosition", "errorVsStep",
+                                      "variants"),
+    "scenarioCompareParetoFlexPanels": ("pareto", "frontier", "paretoPosition", "frontierPosition", "errorVsStep",
+                                        "variants"),
 }
 NEEDS_BASILISK = {"validationBasilisk": RESULTS_DIR / "validationBasilisk.json"}
 

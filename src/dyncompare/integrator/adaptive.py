@@ -53,6 +53,7 @@ from .driver import (
     non_finite_message,
     run_in_chunks,
 )
+from .loop_cache import cached_loop
 from .step import step_functions
 from .tableau import ButcherTableau, scheme as _scheme
 
@@ -82,7 +83,7 @@ class StepCounts:
     rejected: int
 
 
-@jit
+@jit(nrt=False)
 def squared_norm(x, lo, hi):
     """``sum(x[lo:hi] ** 2)`` in the order of Eigen 3.4's vectorized ``squaredNorm`` of a
     dynamic-size vector with packets of two doubles (SSE2): two packet accumulators
@@ -116,7 +117,7 @@ def squared_norm(x, lo, hi):
     return res
 
 
-@jit
+@jit(nrt=False)
 def max_relative_error(y_new, y_other, bounds, rel_tol, abs_tol, diff):
     """``max_g ||(y_new - y_other)_g|| / (||y_new_g|| rel_tol + abs_tol)``; nan if any
     group's ratio is nan.
@@ -155,7 +156,7 @@ def max_relative_error(y_new, y_other, bounds, rel_tol, abs_tol, diff):
     return worst
 
 
-@jit
+@jit(nrt=False)
 def next_step(h, err, inv_p, time_left):
     """Basilisk's step-size update after a trial step of ``h`` with error ratio ``err``."""
     if err == 0.0:
@@ -173,7 +174,7 @@ def next_step(h, err, inv_p, time_left):
     return h_new
 
 
-@jit(cache=False)
+@jit(cache=False, nrt=False)
 def _adaptive_loop(step, rhs, pre_step, post_step, s, p, t0, y, macro_h, k_start, k_stop, record_every, args,
                    rel_tol, abs_tol, bounds, h_min, records, n_rec, work, sol, diff, counts, fail):
     """Macro steps ``k_start .. k_stop - 1`` (macro step ``k`` starts at ``t0 + k macro_h``).
@@ -333,9 +334,11 @@ def propagate_adaptive(
     p = float(tab.error_order)
     h_min = MIN_STEP_FRACTION * macro_h
     guard = None
+    cached = None
     if compiled:
         loop = _adaptive_loop
         pre = no_input if pre_step is None else pre_step
+        cached = cached_loop(_adaptive_loop, tab, tab.weights(bool(extrapolate)), False, rhs, pre, post_step)
     else:
         loop = _adaptive_loop.py_func
         pre = no_input.py_func if pre_step is None else pre_step
@@ -347,9 +350,10 @@ def propagate_adaptive(
         state["got"] = 1
 
     def run(k_start: int, k_stop: int) -> int:
-        status, state["kind"], state["got"], done = loop(
-            step, rhs, pre, post_step, tab.stages, p, t0, y, macro_h, k_start, k_stop, record_every, args,
-            rel_tol, abs_tol, bounds, h_min, records, state["got"], work, sol, diff, counts, fail)
+        rest = (tab.stages, p, t0, y, macro_h, k_start, k_stop, record_every, args, rel_tol, abs_tol, bounds, h_min,
+                records, state["got"], work, sol, diff, counts, fail)
+        status, state["kind"], state["got"], done = (cached(*rest) if cached is not None
+                                                     else loop(step, rhs, pre, post_step, *rest))
         state["total"] += done
         return status
 
