@@ -107,8 +107,11 @@ BASILISK_INSTALL_HINT = (
     "This table needs the basilisk extra: `pip install -e .[basilisk]` (PyPI bsk==2.12.1) or `make venv-basilisk`"
 )
 
-#: the scenarios validated: every registered one
-SCENARIO_MODULES = {name: info.module for name, info in SCENARIOS.items()}
+#: scenarios validated elsewhere: the variable-mass case has Basilisk's BSM only (no MJScene
+#: model), compared with ours in tests/test_basilisk_varmass.py and tests/test_varmass_basilisk.py
+VALIDATED_ELSEWHERE = ("scenarioCompareVariableMass",)
+#: the scenarios validated: every registered one with Basilisk's two engines
+SCENARIO_MODULES = {name: info.module for name, info in SCENARIOS.items() if name not in VALIDATED_ELSEWHERE}
 
 
 def _timed_labels(scenario: str) -> tuple[str, ...]:
