@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from dyncompare.scenarios import compare_orbit_multibody as mb, compare_torque as tq
+from dyncompare.scenarios import compare_torque_experiments as tqx
 from dyncompare.scenarios.common import CheckFailed
 from dyncompare.scenarios.floors import MAX_DRAWS, ULP_DIRECTIONS, ensemble_stats, spread_factor, step_ulps, ulp_ensemble
 from dyncompare.runner import run_case
@@ -91,25 +92,25 @@ def test_dt_exponent_and_standard_error():
 def test_torque_ensemble_is_reproducible(monkeypatch):
     """Two separate runs of the ensemble give the same floors, bit for bit, and the draws
     differ from each other (each ulp is a different rounding history)."""
-    monkeypatch.setattr(tq, "FLOOR_ENSEMBLE_DRAWS", 4)
+    monkeypatch.setattr(tqx, "FLOOR_ENSEMBLE_DRAWS", 4)
     p = tq.validate_parameters(tf=5.0)
     cases = tq.cases(p)
     runs = []
     for _ in range(2):
         extra = tq.experiment_cases(p, cases)
         assert len(extra) == 4 * 2 * 4 + 1
-        runs.append(tq.floor_ensemble_by_dt(p, {k: run_case(c) for k, c in extra.items()}))
+        runs.append(tqx.floor_ensemble_by_dt(p, {k: run_case(c) for k, c in extra.items()}))
     assert runs[0] == runs[1]
     assert list(runs[0]) == ["0.1", "0.05", "0.025", "0.0125"]
     assert all(b["n"] == 4 and b["min"] > 0 for b in runs[0].values())
 
 
 def test_torque_ensemble_horizon_is_on_the_sampling_grid():
-    assert tq.ensemble_horizon(tq.validate_parameters()) == tq.FLOOR_ENSEMBLE_TF_S
-    assert tq.ensemble_horizon(tq.validate_parameters(tf=20.0)) == 20.0  # at most tf
-    assert tq.ensemble_horizon(tq.validate_parameters(record_dt=7.0, tf=700.0)) == 147.0  # whole record_dt steps
-    assert tq.ensemble_horizon(tq.validate_parameters(record_dt=200.0, tf=600.0)) == 200.0  # at least one
-    assert tq.FLOOR_ENSEMBLE_DRAWS >= 16
+    assert tqx.ensemble_horizon(tq.validate_parameters()) == tqx.FLOOR_ENSEMBLE_TF_S
+    assert tqx.ensemble_horizon(tq.validate_parameters(tf=20.0)) == 20.0  # at most tf
+    assert tqx.ensemble_horizon(tq.validate_parameters(record_dt=7.0, tf=700.0)) == 147.0  # whole record_dt steps
+    assert tqx.ensemble_horizon(tq.validate_parameters(record_dt=200.0, tf=600.0)) == 200.0  # at least one
+    assert tqx.FLOOR_ENSEMBLE_DRAWS >= 16
 
 
 # ---------------------------------------------------------------------- the multibody ensemble

@@ -8,15 +8,13 @@ of order ``eps m |v|^2``, which leaves a ~1e-6 rad difference that does not shri
 Each engine's inertial angular momentum is checked against
 ``H(t) = H0 + integral of [NB(t)] L_B dt`` taken along its own attitude history.
 
-The floor is one draw of a random process; :func:`experiment_cases` adds an ensemble of
-:data:`FLOOR_ENSEMBLE_DRAWS` initial rates one ulp apart (:mod:`.floors`) at dt, dt/2, dt/4
-and dt/8 over a shorter horizon (:func:`ensemble_horizon`; MuJoCo only, orbiting and at rest), and
-MuJoCo orbiting in the ``com_relative`` frame, where the floor is gone.
+The floor is one draw of a random process; the experiments (:mod:`.compare_torque_experiments`)
+give it an ensemble of one-ulp draws at four steps, and run MuJoCo orbiting in the
+``com_relative`` frame, where the floor is gone.
 """
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -24,12 +22,13 @@ import numpy as np
 from .. import metrics
 from ..attitude.momentum import analytic_momentum, cumulative_integral, momentum_error  # noqa: F401
 from ..case import Case, Inputs, InitialState, TimeGrid, as_gravity
-from ..case.options import EngineOptions
 from ..spacecraft import Hub, Spacecraft
 from ..spacecraft.description import check_inertia
 from . import common
 from .common import final_state_block, initial_orbit_state, orbit_elements, require, require_true
-from .floors import dt_exponent, floor_stats, log_median_standard_error, require_roundoff_law, ulp_cases  # noqa: F401
+from . import compare_torque_experiments as experiments
+from .compare_torque_experiments import check_floor_ensemble, experiment_cases  # noqa: F401  (the scenario API)
+from .floors import dt_exponent, log_median_standard_error  # noqa: F401  (re-exported)
 from .parameters import Param, check_whole_multiple, common_parameters, validate
 
 NAME = "scenarioCompareTorque"
@@ -37,10 +36,6 @@ NAME = "scenarioCompareTorque"
 CASES = {"orbiting": "Orbiting", "at_rest": "At rest"}
 #: dt divisors of the MuJoCo motion floor study: dt, dt/2, dt/4
 DT_REFINEMENTS = (1, 2, 4)
-#: dt divisors of the floor ensemble: dt, dt/2, dt/4, dt/8
-FLOOR_REFINEMENTS = (1, 2, 4, 8)
-#: standard errors of the log-median difference allowed by the ensemble check
-CHECK_SIGMAS = 4.0
 TIMED = {case: (lambda label: lambda p: label)(label) for case, label in CASES.items()}
 TIMING_HEADER = "Case"
 
@@ -52,13 +47,6 @@ PARAMETERS: list[Param] = common_parameters(dt=0.1, record_dt=1.0) + [
     Param("omega0_B", [0.02, -0.01, 0.03], "rad/s", "initial body rate (attitude identity)", kind="list", length=3),
     Param("tf", 600.0, "s", "horizon, a whole multiple of record_dt", low=0.0, low_open=True),
 ]
-#: one-ulp perturbations of omega0_B in the MuJoCo floor ensemble (of ``floors.MAX_DRAWS``)
-FLOOR_ENSEMBLE_DRAWS = 16
-#: horizon of each ensemble run [s], shorter than the scenario's to keep the ensemble cheap
-#: (:func:`ensemble_horizon`: at most tf, on the record_dt grid)
-FLOOR_ENSEMBLE_TF_S = 150.0
-
-
 def _check(p: dict[str, Any]) -> None:
     check_inertia("inertia_diag", p["inertia_diag"])
     check_whole_multiple(p, "tf", "record_dt")
@@ -90,39 +78,6 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
         out.update({f"{m}_dt{k}": _case(p, m, p["dt"] / k, engines=("mujoco",)) for m in CASES})
     out["coasting"] = _case(p, "coasting", p["dt"], engines=("mujoco",))
     return out
-
-
-def ensemble_horizon(p: dict[str, Any]) -> float:
-    """Horizon of the floor ensemble runs [s]: :data:`FLOOR_ENSEMBLE_TF_S` down to the record_dt
-    grid (at least one sampling period), at most ``tf``."""
-    n = max(1, math.floor(FLOOR_ENSEMBLE_TF_S / p["record_dt"] + 1e-9))
-    return min(n * p["record_dt"], p["tf"])
-
-
-def _floor_label(k: int, j: int, motion: str) -> str:
-    return f"floor/dt{k}/ulp{j:02d}/{motion}"
-
-
-def experiment_cases(p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Case]:
-    """MuJoCo orbiting and at rest from each one-ulp perturbation of ``omega0_B`` at every
-    step of :data:`FLOOR_REFINEMENTS` over :func:`ensemble_horizon`; MuJoCo orbiting in the
-    ``com_relative`` frame at dt over the scenario's horizon."""
-    out, tf = {}, ensemble_horizon(p)
-    for k in FLOOR_REFINEMENTS:
-        grid = TimeGrid.from_horizon(p["dt"] / k, tf, p["record_dt"], horizon_name="tf")
-        for m in CASES:
-            out.update(ulp_cases(cases[m], FLOOR_ENSEMBLE_DRAWS, lambda j: _floor_label(k, j, m), grid=grid,
-                                 engines=("mujoco",)))
-    out["orbiting/mujoco/com_relative"] = cases["orbiting"].replace(
-        options=EngineOptions(mujoco_frame="com_relative"), engines=("mujoco",), name="orbiting/mujoco/com_relative")
-    return out
-
-
-def floor_ensemble_by_dt(p: dict[str, Any], trajectories: dict) -> dict[str, dict[str, Any]]:
-    """``{f"{dt:g}": ensemble_stats}`` of MuJoCo's orbiting-vs-at-rest attitude floor [rad]
-    (max over the ensemble horizon) per step of :data:`FLOOR_REFINEMENTS`."""
-    return {f"{p['dt'] / k:g}": floor_stats([trajectories[_floor_label(k, j, m)]["mujoco"] for m in CASES]
-                                            for j in range(FLOOR_ENSEMBLE_DRAWS)) for k in FLOOR_REFINEMENTS}
 
 
 def momentum(p: dict[str, Any], trajectories: dict) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray]]]:
@@ -169,14 +124,7 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
         "mujoco_motion_attitude_max_rad_by_dt": {f"{dt:g}": float(a.max()) for dt, (_, a) in by_dt.items()},
     }
     if "orbiting/mujoco/com_relative" in trajectories:  # the experiments (our engines only)
-        ensemble = floor_ensemble_by_dt(p, trajectories)
-        cr = trajectories["orbiting/mujoco/com_relative"]["mujoco"]
-        s.update({
-            "mujoco_motion_floor_ensemble_by_dt": ensemble,
-            "mujoco_motion_floor_ensemble_horizon_s": float(ensemble_horizon(p)),
-            "mujoco_motion_floor_dt_exponent": dt_exponent(ensemble),
-            **metrics.max_differences(cr, rest["mujoco"], ("attitude",), "mujoco_com_relative_motion_"),
-        })
+        s.update(experiments.summarize(p, trajectories))
     for m in CASES:
         b, mj = trajectories[m]["bsm"], trajectories[m]["mujoco"]
         s[m] = {
@@ -204,7 +152,7 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     1. the BSM's attitude and rate histories are bit-identical orbiting and at rest;
     2. MuJoCo's differ by a round-off amount, between 1e-10 and 1e-4 rad;
     3. that amount is round-off, not truncation, judged on the ensemble of one-ulp draws
-       (:func:`check_floor_ensemble`); in the com_relative frame it is gone (below 1e-3 of
+       (:func:`.compare_torque_experiments.check_floor_ensemble`); in the com_relative frame it is gone (below 1e-3 of
        the ensemble median at dt);
     4. both engines' angular momentum follows the analytic H(t) within 1e-6 relative
        (scaled by (dt/0.1 s)^4 for coarser steps), and at rest within 1e-7.
@@ -214,7 +162,7 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     require("MuJoCo orbiting vs at rest [rad]", summary["mujoco_motion_attitude_max_rad"], 1e-4, above=1e-10)
     require("MuJoCo coasting vs at rest [rad]", summary["mujoco_coasting_attitude_max_rad"], 1e-4, above=1e-10)
     floors = list(summary["mujoco_motion_attitude_max_rad_by_dt"].values())
-    check_floor_ensemble(summary)
+    experiments.check_floor_ensemble(summary)
     for f, dt in zip(floors, summary["mujoco_motion_attitude_max_rad_by_dt"]):
         require(f"MuJoCo orbiting vs at rest at dt = {dt} s [rad]", f, 1e-4, above=1e-10)
     rtol = 1e-6 * max(1.0, (p["dt"] / 0.1) ** 4)
@@ -223,20 +171,6 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
             require(f"{e} momentum error, {m}", summary[m][f"{e}_momentum_error_max"], rtol if m == "orbiting" else 0.1 * rtol)
     n = int(round(p["tf"] / p["record_dt"])) + 1
     require_true("sample count", summary["orbiting"]["n_samples"] == summary["at_rest"]["n_samples"] == n)
-
-
-def check_floor_ensemble(summary: dict[str, Any]) -> None:
-    """The floor is round-off, judged on the ensemble (``CheckFailed`` naming the check):
-    each median lies in [1e-10, 1e-4] rad, the medians follow a round-off law under
-    refinement within :data:`CHECK_SIGMAS` standard errors (:func:`.floors.require_roundoff_law`:
-    a truncation error fails it), and MuJoCo in the com_relative frame is below 1e-3 of the
-    median at dt."""
-    by_dt = summary["mujoco_motion_floor_ensemble_by_dt"]
-    for dt, stats in by_dt.items():
-        require(f"MuJoCo floor ensemble median at dt = {dt} s [rad]", stats["median"], 1e-4, above=1e-10)
-    require_roundoff_law("MuJoCo floor ensemble", by_dt, CHECK_SIGMAS)
-    require("MuJoCo com_relative orbiting vs at rest, against 1e-3 x the ensemble median at dt [rad]",
-            summary["mujoco_com_relative_motion_attitude_max_rad"], 1e-3 * next(iter(by_dt.values()))["median"])
 
 
 run, bench = common.entry_points(__name__)
