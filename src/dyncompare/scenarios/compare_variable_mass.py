@@ -28,7 +28,7 @@ from ..spacecraft.propulsion import series_spacecraft
 from ..varmass_metrics import burn_metrics, velocity_frame
 from . import common
 from .common import orbit_elements, require, require_true
-from .parameters import Param, common_parameters, validate
+from .parameters import Param, at_defaults as _at_defaults, check_whole_multiple, common_parameters, validate
 
 NAME = "scenarioCompareVariableMass"
 
@@ -69,10 +69,7 @@ SAME_MODEL_ATTITUDE_RAD = 1e-9
 
 
 def _check(p: dict[str, Any]) -> None:
-    n_rec = p["duration_s"] / p["record_dt"]
-    if abs(n_rec - round(n_rec)) > 1e-9 * max(1.0, n_rec) or round(n_rec) < 1:
-        raise ValueError(f"parameter 'duration_s' = {p['duration_s']!r} is invalid: expected a whole multiple "
-                         f"(>= 1) of record_dt = {p['record_dt']!r} s")
+    check_whole_multiple(p, "duration_s", "record_dt")
 
 
 def validate_parameters(**params: Any) -> dict[str, Any]:
@@ -168,9 +165,8 @@ def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, A
 
 
 def at_defaults(p: dict[str, Any]) -> bool:
-    """True when every parameter that changes the physics has its default."""
-    skip = {"results_dir", "save_timing", "timing_trials", "mujoco_gravity"}
-    return all(p[q.name] == q.default for q in PARAMETERS if q.name not in skip)
+    """True when every parameter that changes our BSM has its default (MuJoCo's gravity aside)."""
+    return _at_defaults(PARAMETERS, p, ignore=("mujoco_gravity",))
 
 
 def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
