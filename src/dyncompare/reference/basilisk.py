@@ -15,8 +15,12 @@ never one of the two compared engines. This module builds, from one
 * the point-mass orbit of scenarioCompareOrbit on ``MJScene`` (:func:`run_mjscene_point_mass`,
   MJCF of :func:`mjcf_point_mass`).
 
-Each is stepped by Basilisk's ``svIntegratorRK4`` with a task period of ``dt`` (integer
-nanoseconds, ``int(dt*1e9 + 0.5)`` as ``macros.sec2nano``), recording every
+Each is stepped by the Basilisk integrator of the case's scheme (:data:`INTEGRATORS`:
+``svIntegratorEuler``, ``svIntegratorRK2``, ``svIntegratorRK4``, ``svIntegratorRKF45``,
+``svIntegratorRKF78``; the adaptive pairs with ``relTol = absTol = case.tol``; see
+:func:`check_integrator` for what Basilisk cannot do) with a task period of ``dt`` (integer
+nanoseconds, ``int(dt*1e9 + 0.5)`` as ``macros.sec2nano``; the macro step of an adaptive
+pair), recording every
 ``record_every`` ticks including t = 0 (0: only the final state, no recorders), and
 returns our
 :class:`~dyncompare.engines.base.Trajectory` (system CoM, hub attitude as the short MRP
@@ -142,6 +146,8 @@ __all__ = [
     "build_mjscene",
     "build_mjscene_point_mass",
     "build_spacecraft",
+    "check_integrator",
+    "INTEGRATORS",
     "mjcf_from_spacecraft",
     "mjcf_point_mass",
     "mjscene_initial_hub_state",
@@ -209,6 +215,41 @@ def _case_grid(case: Case, grid: TimeGrid | None) -> _Grid:
                          "the defaults (mujoco_gravity=per_body, mujoco_frame=inertial, bsm_gravity_gradient=none)")
     g = case.grid if grid is None else grid
     return _grid(g.dt, g.n_steps, g.record_every)
+
+
+#: our scheme name -> Basilisk's state-vector integrator of the same tableau
+INTEGRATORS = {"euler": "svIntegratorEuler", "rk2": "svIntegratorRK2", "rk4": "svIntegratorRK4",
+               "rkf45": "svIntegratorRKF45", "rkf78": "svIntegratorRKF78"}
+
+
+def check_integrator(case: Case, engine: str) -> None:
+    """``ValueError`` (naming the option) for an integrator setting of ``case`` that
+    Basilisk's ``engine`` cannot reproduce: a scheme outside :data:`INTEGRATORS`, local
+    extrapolation (Basilisk's adaptive pairs always propagate the lower-order solution), or
+    ``error_norm = "components"`` on Basilisk's BSM (it takes one norm per registered state
+    vector; on ``MJScene`` one norm per component *is* Basilisk's grouping, so it is
+    accepted there)."""
+    if case.integrator not in INTEGRATORS:
+        raise ValueError(f"integrator = {case.integrator!r} is invalid for Basilisk's engines: expected one of "
+                         f"{', '.join(map(repr, INTEGRATORS))}")
+    if case.extrapolate:
+        raise ValueError(f"extrapolate = True is invalid for {engine}: Basilisk's adaptive integrators propagate the "
+                         "lower-order solution only (expected extrapolate = False)")
+    if case.error_norm != "basilisk" and engine != "basilisk_mjscene":
+        raise ValueError(f"error_norm = {case.error_norm!r} is invalid for {engine}: Basilisk's spacecraft takes one "
+                         "error norm per registered state vector (expected 'basilisk')")
+
+
+def _set_integrator(case: Case, dynamics) -> Any:
+    """Basilisk's integrator of the case's scheme on ``dynamics`` (a ``spacecraft`` or an
+    ``MJScene``), ``relTol = absTol = case.tol`` for an adaptive pair. Returns it (Basilisk
+    keeps a raw pointer: the caller keeps it alive)."""
+    integrator = getattr(svIntegrators, INTEGRATORS[case.integrator])(dynamics)
+    if case.tol is not None:
+        integrator.relTol = float(case.tol)
+        integrator.absTol = float(case.tol)
+    dynamics.setIntegrator(integrator)
+    return integrator
 
 
 def _constant_inputs(case: Case, engine: str, hinge_torque: bool = True) -> np.ndarray:
@@ -438,7 +479,8 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
         ``pointMassTranslationalOnly``. Hinged chains: one state effector per chain, by
         ``engine`` (:data:`CHAIN_EFFECTORS`: :func:`_chain_nhinged` or :func:`_chain_ndof`).
     grid : TimeGrid, optional
-        Steps and sampling (default the case's): task period = RK4 step in integer
+        Steps and sampling (default the case's): task period = the step (an adaptive
+        pair's macro step) in integer
         nanoseconds, ``n_steps`` ticks, a sample every ``record_every`` ticks with t = 0
         included; 0 records only the final state (no recorders: the runtime protocol).
     wheel_transverse : {"factory", "description"}
@@ -459,6 +501,7 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
     """
     if engine not in CHAIN_EFFECTORS:
         raise ValueError(f"engine = {engine!r} is invalid: expected one of {', '.join(CHAIN_EFFECTORS)}")
+    check_integrator(case, engine)
     grid = _case_grid(case, grid)
     sc, mu, init = case.spacecraft, case.mu, case.initial
     translational_only = case.translational_only
@@ -487,8 +530,7 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
     sco.hub.sigma_BNInit = _col(init.sigma_BN)
     sco.hub.omega_BN_BInit = _col(w0)
     sim.AddModelToTask(_TASK, sco)  # first: the dynamics integrate before the other modules run
-    integrator = svIntegrators.svIntegratorRK4(sco)
-    sco.setIntegrator(integrator)
+    integrator = _set_integrator(case, sco)
     h.update(spacecraft=sco, integrator=integrator)
 
     rw_effector = None
@@ -806,7 +848,7 @@ def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _Is
     """Build Basilisk's ``MJScene`` of a case (MJCF of :func:`mjcf_from_spacecraft`).
 
     ``extraEoMCall = True`` and ``highOrderAttitudeIntegration = True`` (set before
-    initialization), ``svIntegratorRK4``; wheel motor torques (clamped to the case's
+    initialization), the case's integrator (:func:`check_integrator`); wheel motor torques (clamped to the case's
     limits) through each motor's ``SingleActuatorMsg`` (constant, read inside every
     derivative evaluation); the external torque through a torque actuator and the external
     force through a force actuator at the hub origin site; gravity (when the case has it)
@@ -832,6 +874,7 @@ def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _Is
     """
     if case.translational_only:
         return build_mjscene_point_mass(case, grid)
+    check_integrator(case, "basilisk_mjscene")
     grid_ns = _case_grid(case, grid)
     sc, mu, init = case.spacecraft, case.mu, case.initial
     u = _constant_inputs(case, "basilisk_mjscene", hinge_torque=False)
@@ -852,8 +895,7 @@ def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _Is
     scene.extraEoMCall = True
     scene.highOrderAttitudeIntegration = True
     sim.AddModelToTask(_TASK, scene, 1)
-    integrator = svIntegrators.svIntegratorRK4(scene)
-    scene.setIntegrator(integrator)
+    integrator = _set_integrator(case, scene)
     hub = scene.getBody(HUB_BODY)
     h.update(scene=scene, integrator=integrator, hub=hub)
 
@@ -978,11 +1020,12 @@ def run_mjscene(case: Case, grid: TimeGrid | None = None) -> Trajectory:
 def build_mjscene_point_mass(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _IsolatedRun:
     """Build the ``MJScene`` of a ``translational_only`` case: one body on three slide
     joints (:func:`mjcf_point_mass`, the hub's mass and principal inertia),
-    ``extraEoMCall = True``, ``svIntegratorRK4``, gravity via
+    ``extraEoMCall = True``, the case's integrator (:func:`check_integrator`), gravity via
     ``gravBodyFactory().addBodiesTo(scene)`` when the case has it, recorded at the body's
     CoM site. Parameters are those of :func:`build_spacecraft`.
     """
     time_grid = grid
+    check_integrator(case, "basilisk_mjscene")
     grid = _case_grid(case, time_grid)
     mu = case.mu
     r0, v0 = case.initial.r_CN_N, case.initial.v_CN_N
@@ -998,8 +1041,7 @@ def build_mjscene_point_mass(case: Case, grid: TimeGrid | None = None) -> Basili
     scene.ModelTag = "mjscenePointMass"
     scene.extraEoMCall = True
     sim.AddModelToTask(_TASK, scene, 1)
-    integrator = svIntegrators.svIntegratorRK4(scene)
-    scene.setIntegrator(integrator)
+    integrator = _set_integrator(case, scene)
     body = scene.getBody(POINT_MASS_BODY)
     h: dict[str, Any] = dict(scene=scene, integrator=integrator, body=body)
     if mu > 0:

@@ -1,7 +1,8 @@
 """Basilisk's engines as engines of the runner (:mod:`dyncompare.runner`).
 
 ``basilisk_bsm`` is Basilisk's C++ ``spacecraft`` (back-substitution), ``basilisk_mjscene``
-its ``MJScene`` (MuJoCo), both on Basilisk's RK4, built from the same
+its ``MJScene`` (MuJoCo), both on the Basilisk integrator of the case's scheme (``svIntegratorEuler``
+... ``svIntegratorRKF78``, :func:`~dyncompare.reference.basilisk.check_integrator`), built from the same
 :class:`~dyncompare.case.Case` as ours by :mod:`dyncompare.reference.basilisk`. For hinged
 chains Basilisk's BSM has two builds: ``basilisk_nhinged`` (each chain one
 ``nHingedRigidBodyStateEffector``, N hinged panels; ``basilisk_bsm`` builds chains the same
