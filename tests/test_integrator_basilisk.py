@@ -20,8 +20,6 @@ import pytest
 
 pytest.importorskip("Basilisk", reason="Basilisk reference tests need bsk==2.12.1: pip install -e .[basilisk]")
 
-from Basilisk.simulation import svIntegrators  # noqa: E402
-
 from dyncompare.integrator import propagate_adaptive, propagate_fixed_step  # noqa: E402
 from dyncompare.jit import JIT_ENABLED  # noqa: E402
 from dyncompare.reference import basilisk as B  # noqa: E402
@@ -30,9 +28,6 @@ from dyncompare.scenarios import compare_orbit_multibody as om  # noqa: E402
 from dyncompare.scenarios import compare_rw_panels as rw  # noqa: E402
 
 pytestmark = [pytest.mark.basilisk, pytest.mark.skipif(not JIT_ENABLED, reason="numba disabled")]
-
-BASILISK_INTEGRATORS = {"rkf45": svIntegrators.svIntegratorRKF45, "rkf78": svIntegrators.svIntegratorRKF78}
-
 
 def bsm_norm_groups(names: list[str]) -> np.ndarray:
     """Basilisk's BSM state vectors: hub r, v, sigma, omega (3 each), all wheel speeds in
@@ -51,15 +46,11 @@ def bsm_norm_groups(names: list[str]) -> np.ndarray:
 
 
 def basilisk_final(case, integrator=None, tol=None):
-    run = B.build_spacecraft(case, case.grid.unrecorded())
+    """Basilisk's spacecraft on the case's grid, under ``integrator`` (None: the case's,
+    rk4) with ``relTol = absTol = tol``: the builder picks the svIntegrator."""
     if integrator is not None:
-        sco = run.handles["spacecraft"]
-        integ = BASILISK_INTEGRATORS[integrator](sco)
-        integ.relTol = tol
-        integ.absTol = tol
-        sco.setIntegrator(integ)
-        run.handles["integrator"] = integ  # Basilisk keeps a raw pointer: keep it alive
-    return run.execute().final
+        case = case.replace(integrator=integrator, tol=tol)
+    return B.build_spacecraft(case, case.grid.unrecorded()).execute().final
 
 
 def _start(engine):
