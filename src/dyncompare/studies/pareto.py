@@ -85,6 +85,15 @@ BASILISK_SOURCE = "Basilisk series documentation"
 #: accuracy levels of the "cheapest scheme" table [rad]
 ACCURACY_LEVELS = tuple(10.0**-k for k in range(1, 14))
 
+#: ``basilisk_configs``: every Basilisk-semantics point, or Basilisk's own list (:attr:`Study.basilisk_sweep`)
+BASILISK_CONFIG_CHOICES = ("all", "basilisk_sweep")
+#: our engine -> Basilisk's engine of the same formulation, timed beside it
+BASILISK_PAIRS = {"bsm": "basilisk_bsm", "mujoco": "basilisk_mjscene"}
+#: issue 14's speedup targets (ours over Basilisk's, same scheme, step and tolerance): reported, never asserted
+SPEEDUP_TARGETS = {"bsm": 10.0, "mujoco": 2.5}
+#: rough cost of one Basilisk derivative evaluation relative to ours (task placement only)
+BASILISK_COST_FACTOR = 15.0
+
 _FIXED_LISTS = {"euler": "euler_dts", "rk2": "rk2_dts", "rk4": "rk4_dts"}
 _TOL_LISTS = {"rkf45": "rkf45_tols", "rkf78": "rkf78_tols"}
 
@@ -234,8 +243,10 @@ class Study:
 
 
 def sweep_parameters(*, tf: float, euler_dts: list, rk2_dts: list, rk4_dts: list, adaptive_dt: float,
-                     rkf45_tols: list, rkf78_tols: list, compare_workers: list) -> list[Param]:
-    """The parameters every Pareto study has (defaults given by the study)."""
+                     rkf45_tols: list, rkf78_tols: list, compare_workers: list, basilisk_configs: str = "all",
+                     basilisk_tf: float | None = None) -> list[Param]:
+    """The parameters every Pareto study has (defaults given by the study; ``basilisk_tf``
+    None: ``tf``)."""
     return [
         Param("results_dir", "results", kind="path", doc="where the JSON, CSV and SVG files go"),
         Param("scheduler", None, kind="path",
@@ -264,6 +275,15 @@ def sweep_parameters(*, tf: float, euler_dts: list, rk2_dts: list, rk4_dts: list
               low=0.0, low_open=True),
         Param("adaptive_variants", True, kind="bool",
               doc="also run the adaptive sweeps with local extrapolation and with one error norm per component"),
+        Param("include_basilisk", True, kind="bool",
+              doc="also time Basilisk's engines per configuration, side by side (same scheme, step and tolerance; "
+                  "skipped, and said so, without the basilisk extra)"),
+        Param("basilisk_configs", basilisk_configs, kind="str", choices=BASILISK_CONFIG_CHOICES,
+              doc="the configurations Basilisk is timed on: 'all' (every Basilisk-semantics point of the sweep) or "
+                  "'basilisk_sweep' (Basilisk's own list)"),
+        Param("basilisk_tf", tf if basilisk_tf is None else basilisk_tf, "s",
+              "horizon of the Basilisk timing runs (capped at tf; shorter: Basilisk's wall time is scaled by "
+              "tf / basilisk_tf and the table says so)", low=0.0, low_open=True),
     ]
 
 
@@ -291,6 +311,7 @@ def _check(p: dict[str, Any]) -> None:
         raise _bad("adaptive_dt", p["adaptive_dt"], f"at most {MAX_RUN_STEPS:.0e} macro steps over tf")
     if not p["floor_tol"] > p["reference_tol"]:
         raise _bad("floor_tol", p["floor_tol"], f"a tolerance above reference_tol = {p['reference_tol']!r}")
+    p["basilisk_tf"] = min(p["basilisk_tf"], p["tf"])
     for name in _FIXED_LISTS.values():
         p[name] = sorted(p[name], reverse=True)
     for name in _TOL_LISTS.values():
@@ -303,6 +324,9 @@ def validate_parameters(study: Study, params: dict[str, Any],
 
     def checks(p):
         _check(p)
+        if p["include_basilisk"] and p["basilisk_tf"] != p["tf"]:
+            for c in basilisk_timed_configs(study, p):
+                check_horizon(p["basilisk_tf"], c.dt, "basilisk_tf")
         if extra_check is not None:
             extra_check(p)
 
@@ -319,6 +343,26 @@ def configurations(p: dict[str, Any]) -> list[Config]:
         for variant in ("extrapolate", "components"):
             out += [Config(c.scheme, c.dt, c.tol, variant) for c in adaptive]
     return out
+
+
+def basilisk_timed_configs(study: Study, p: dict[str, Any]) -> list[Config]:
+    """The configurations Basilisk's engines are timed on: every point of the sweep with
+    Basilisk's semantics (its engines have no other variant), or with ``basilisk_configs =
+    "basilisk_sweep"`` those of Basilisk's own list (:attr:`Study.basilisk_sweep`; None:
+    the study's defaults are that list)."""
+    out = [c for c in configurations(p) if c.variant == "basilisk"]
+    if p["basilisk_configs"] == "basilisk_sweep" and study.basilisk_sweep is not None:
+        out = [c for c in out if c.key in study.basilisk_sweep]
+    return out
+
+
+def basilisk_available() -> str | None:
+    """None when the basilisk extra is importable, else why not."""
+    import importlib.util  # noqa: PLC0415
+
+    if importlib.util.find_spec("Basilisk") is None:
+        return "the basilisk extra is not installed (pip install -e .[basilisk]: PyPI bsk==2.12.1)"
+    return None
 
 
 def reference_config(p: dict[str, Any]) -> Config:
@@ -412,6 +456,38 @@ def plan(study: Study, p: dict[str, Any], trials: int | None = None) -> list[dic
     return specs
 
 
+def plan_basilisk(study: Study, p: dict[str, Any]) -> list[dict[str, Any]]:
+    """The Basilisk timing tasks (role ``"basilisk"``): each configuration of
+    :func:`basilisk_timed_configs` on Basilisk's engine of each of ours
+    (:data:`BASILISK_PAIRS`) over ``basilisk_tf``, under the runtime protocol of the sweep
+    (one warm-up of one macro step, then up to ``timing_trials`` runs within
+    ``timing_budget_s``), most expensive first."""
+    q = {**p, "tf": p["basilisk_tf"]}
+    specs = []
+    for engine, theirs in BASILISK_PAIRS.items():
+        for c in basilisk_timed_configs(study, p):
+            est = _estimate_evaluations(study, q, c) * study.eval_cost_s[engine] * BASILISK_COST_FACTOR
+            specs.append({
+                "module": study.module, "params": q, "engine": theirs, "ours": engine, "role": "basilisk",
+                "scheme": c.scheme, "dt": c.dt, "tol": c.tol, "variant": c.variant, "key": c.key,
+                "timing_trials": p["timing_trials"], "timing_budget_s": p["timing_budget_s"],
+                "group": f"{theirs}/{c.scheme}", "compile_estimate_s": 0.0,
+                "cost_estimate_s": (1 + p["timing_trials"]) * est + 0.05,
+            })
+    specs.sort(key=lambda s: -s["cost_estimate_s"])
+    return specs
+
+
+def execute_basilisk(study: Study, p: dict[str, Any]) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """Run every task of :func:`plan_basilisk` (on ``n_workers`` / ``scheduler`` as the
+    sweep); returns ``(results, run info)``."""
+    specs = plan_basilisk(study, p)
+    results: list[dict[str, Any]] = []
+    info = tasks.run_tasks(run_task, specs, p["n_workers"], p["scheduler"], results.append, assign=assign_workers,
+                           key_of=lambda s: f"{study.name}-{s['engine']}-{s['key']}", what="study")
+    return results, info
+
+
 def _config_of(spec: dict[str, Any]) -> Config:
     return Config(spec["scheme"], spec["dt"], spec["tol"], spec["variant"])
 
@@ -479,11 +555,13 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
     counts = trajectories[0].extras.get("step_counts")
     n = planned.n_steps
     stages = tableau_of(config.scheme).stages
+    uncounted = counts is None and config.adaptive  # Basilisk's adaptive integrators expose no counts
     out.update(
         sigma_BN=[float(v) for v in sigma], r_BN_N=[float(v) for v in r], wall_s=statistics.median(walls),
         wall_trials_s=walls,
-        rhs_evaluations=counts.rhs_evaluations if counts else stages * n,
-        accepted=counts.accepted if counts else n, rejected=counts.rejected if counts else 0,
+        rhs_evaluations=None if uncounted else counts.rhs_evaluations if counts else stages * n,
+        accepted=None if uncounted else counts.accepted if counts else n,
+        rejected=None if uncounted else counts.rejected if counts else 0,
         trials_identical=all(np.array_equal(s, sigma) and np.array_equal(q, r) for s, q in final),
         task_wall_s=time.perf_counter() - start,
     )
@@ -784,6 +862,72 @@ def summarize(study: Study, p: dict[str, Any], results: list[dict[str, Any]], in
     return summary
 
 
+# ----------------------------------------------------------------------------- side by side with Basilisk
+def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], results: list[dict[str, Any]] | None,
+                 info: dict[str, Any] | None, reason: str | None,
+                 our_results: list[dict[str, Any]] | None = None) -> dict[str, Any]:
+    """Our wall time beside Basilisk's per configuration (``results`` of
+    :func:`execute_basilisk`, None when not run, with ``reason``), and the speedup
+    ``basilisk / ours`` against :data:`SPEEDUP_TARGETS`. Benchmark numbers: reported, never
+    asserted. Adds ``basilisk_engine``, ``basilisk_wall_s`` (over ``tf``, scaled when
+    Basilisk ran a shorter ``basilisk_tf``) and ``speedup_vs_basilisk`` to each of our
+    ``rows`` (None where Basilisk was not timed). With ``our_results`` (our sweep's task
+    results) and the same horizon, ``final_attitude_difference_rad`` is the principal angle
+    between Basilisk's and our final attitude of the configuration (the validation of the
+    builders, at each point of the sweep)."""
+    our_results = {(r["key"], r["engine"]): r for r in our_results if r["role"] == "sweep"} if our_results else {}
+    for r in rows:
+        r.update(basilisk_engine=None, basilisk_wall_s=None, speedup_vs_basilisk=None)
+    scale = p["tf"] / p["basilisk_tf"]
+    block: dict[str, Any] = {
+        "included": results is not None, "reason": reason, "configs": p["basilisk_configs"],
+        "horizon_s": p["basilisk_tf"], "tf_s": p["tf"], "scaled_to_tf": scale != 1.0, "scale": scale,
+        "targets": dict(SPEEDUP_TARGETS),
+        "definition": "speedup = Basilisk's wall time / ours, same configuration (scheme, step or macro step, "
+                      "tolerance), same runtime protocol (one warm-up, median of up to timing_trials runs, "
+                      "recorders off, build excluded); Basilisk over basilisk_tf, its wall time multiplied by "
+                      "tf / basilisk_tf when that is shorter than tf (per simulated second; for an adaptive pair "
+                      "the step density of the first basilisk_tf stands for the whole horizon). Benchmark numbers "
+                      "of a shared machine: reported, never asserted",
+        "rows": [], "per_engine": {}, "execution": None,
+    }
+    if results is None:
+        return block
+    by_key = {(r["key"], r["engine"]): r for r in rows}
+    for res in sorted(results, key=lambda r: (ENGINES.index(r["ours"]), r["key"])):
+        ours = by_key.get((res["key"], res["ours"]))
+        entry = {"key": res["key"], "scheme": res["scheme"], "dt_s": res["dt"], "tol": res["tol"],
+                 "engine": res["ours"], "basilisk_engine": res["engine"], "status": res["status"],
+                 "message": res["message"], "basilisk_wall_measured_s": res["wall_s"],
+                 "basilisk_wall_trials_s": res["wall_trials_s"],
+                 "basilisk_wall_s": None if res["wall_s"] is None else res["wall_s"] * scale,
+                 "ours_wall_s": None if ours is None else ours["wall_s"], "speedup": None,
+                 "target": SPEEDUP_TARGETS[res["ours"]], "meets_target": None,
+                 "final_attitude_difference_rad": None}
+        if entry["basilisk_wall_s"] is not None and entry["ours_wall_s"]:
+            entry["speedup"] = entry["basilisk_wall_s"] / entry["ours_wall_s"]
+            entry["meets_target"] = entry["speedup"] >= entry["target"]
+            ours.update(basilisk_engine=res["engine"], basilisk_wall_s=entry["basilisk_wall_s"],
+                        speedup_vs_basilisk=entry["speedup"])
+        mine = our_results.get((res["key"], res["ours"]))
+        if scale == 1.0 and res["sigma_BN"] is not None and mine is not None and mine["sigma_BN"] is not None:
+            entry["final_attitude_difference_rad"] = float(metrics.attitude_difference(
+                np.array(res["sigma_BN"]), np.array(mine["sigma_BN"]))[0])
+        block["rows"].append(entry)
+    for engine in ENGINES:
+        sp = [e["speedup"] for e in block["rows"] if e["engine"] == engine and e["speedup"] is not None]
+        walls = [(e["ours_wall_s"], e["basilisk_wall_s"]) for e in block["rows"]
+                 if e["engine"] == engine and e["speedup"] is not None]
+        block["per_engine"][engine] = {
+            "basilisk_engine": BASILISK_PAIRS[engine], "n_timed": len(sp), "target": SPEEDUP_TARGETS[engine],
+            "speedup_min": min(sp) if sp else None, "speedup_median": statistics.median(sp) if sp else None,
+            "speedup_max": max(sp) if sp else None, "n_meeting_target": sum(v >= SPEEDUP_TARGETS[engine] for v in sp),
+            "ours_wall_sum_s": float(sum(w[0] for w in walls)), "basilisk_wall_sum_s": float(sum(w[1] for w in walls)),
+            "not_timed": [e["key"] for e in block["rows"] if e["engine"] == engine and e["speedup"] is None]}
+    block["execution"] = {k: info[k] for k in ("mode", "workers", "startup_s", "wall_s", "teardown_s") if k in info}
+    return block
+
+
 # ----------------------------------------------------------------------------- checks
 def check(study: Study, summary: dict[str, Any], p: dict[str, Any]) -> None:
     """The study's checks (``CheckFailed`` naming the check, the value and the bound):
@@ -875,7 +1019,16 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
             same = _same_states(results, other)
             identical = same if identical is None else identical and same
     t_compare = time.perf_counter()
+    bsk_results = bsk_info = None
+    bsk_reason = None if p["include_basilisk"] else "include_basilisk = False"
+    if bsk_reason is None:
+        bsk_reason = basilisk_available()
+    if bsk_reason is None:
+        bsk_results, bsk_info = execute_basilisk(study, p)
+    t_basilisk = time.perf_counter()
     summary = summarize(study, p, results, info)
+    summary["basilisk_side_by_side"] = side_by_side(study, p, summary["rows"], bsk_results, bsk_info, bsk_reason,
+                                                    results)
     t_summary = time.perf_counter()
     figures = plot_results(summary)
     t_figures = time.perf_counter()
@@ -894,12 +1047,12 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
         rs.add_text(f"{study.name}.csv", text)
     t_staged = time.perf_counter()
     critical = max(info["per_worker"].values(), key=lambda w: w["compile_s"] + w["runs_s"])
-    wall = (t_staged - start) - (t_compare - t_sweep)
+    wall = (t_staged - start) - (t_compare - t_sweep) - (t_basilisk - t_compare)
     harness_s = wall - info["ideal_wall_s"]
     summary["harness"] = {
         "definition": "harness_s = study_wall_s - ideal_wall_s, ideal_wall_s = the largest compile_s + runs_s of "
                       "one worker (what the study would take with nothing but compiling and propagating); "
-                      "compare_workers re-runs excluded; *_cpu_s: CPU time of the worker processes (below the "
+                      "compare_workers re-runs and the Basilisk timing phase excluded; *_cpu_s: CPU time of the worker processes (below the "
                       "wall time when they waited for a core); load_average: the machine's 1-minute load average "
                       "at the start and at the end of the study",
         "load_average": [load_start, os.getloadavg()[0]],
@@ -913,10 +1066,11 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
                     "sweep_beyond_ideal": info["sweep_wall_s"] - info["ideal_wall_s"],
                     "cluster_teardown": info["teardown_s"],
                     "execute_other": (t_sweep - t0) - info["startup_s"] - info["sweep_wall_s"] - info["teardown_s"],
-                    "summary": t_summary - t_compare, "figures": t_figures - t_summary,
+                    "summary": t_summary - t_basilisk, "figures": t_figures - t_summary,
                     "svg_and_csv": t_staged - t_figures},
         "build_s": info["build_s"], "task_s": info["task_s"], "per_worker": info["per_worker"],
         "compare_workers_s": t_compare - t_sweep,
+        "basilisk_phase_s": t_basilisk - t_compare,
     }
     if rs is not None:
         rs.add_json(f"{study.name}.json", summary)
@@ -940,5 +1094,6 @@ __all__ = [
     "Config", "Study", "ENGINES", "FIXED_SCHEMES", "ADAPTIVE_SCHEMES", "VARIANTS", "REFUSED_STABILITY",
     "check_horizon", "sweep_parameters", "validate_parameters", "configurations", "case_for", "plan", "run_task",
     "assign_workers", "execute", "pareto_frontier", "fit_order", "cheapest_at", "basilisk_comparison", "summarize",
-    "check", "csv_text", "run", "CheckFailed",
+    "check", "csv_text", "run", "CheckFailed", "basilisk_timed_configs", "plan_basilisk", "execute_basilisk",
+    "side_by_side", "basilisk_available", "SPEEDUP_TARGETS", "BASILISK_PAIRS",
 ]

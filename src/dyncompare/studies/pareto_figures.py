@@ -383,3 +383,42 @@ def harness_table(summary: dict[str, Any]) -> str:
              for k, v in summary["by_workers"].items()]
     return text + "\n" + markdown_table(["workers", "sweep wall [s]", "cluster start-up [s]", "compile, summed [s]",
                                           "its CPU time [s]", "propagation, summed [s]", "its CPU time [s]"], wrows)
+
+
+BASILISK_SHORT = {"basilisk_bsm": "Basilisk spacecraft", "basilisk_mjscene": "Basilisk MJScene"}
+
+
+def side_by_side_table(summary: dict[str, Any]) -> str:
+    """Per configuration and engine: our wall time beside Basilisk's (same scheme, step and
+    tolerance), the speedup and the target; a note when Basilisk was not timed or ran a
+    shorter horizon (its wall time then scaled to ``tf``)."""
+    from ..reporting import markdown_table
+
+    b = summary.get("basilisk_side_by_side")
+    if not b or not b["included"]:
+        return f"Basilisk's engines were not timed: {b['reason'] if b else 'no side-by-side block'}."
+    rows = []
+    for e in b["rows"]:
+        diff = e["final_attitude_difference_rad"]
+        rows.append([config_label(e), ENGINE_SHORT[e["engine"]], BASILISK_SHORT[e["basilisk_engine"]],
+                     _e(e["ours_wall_s"]), _e(e["basilisk_wall_s"]),
+                     "-" if e["speedup"] is None else f"{e['speedup']:.3g}", f"{e['target']:g}",
+                     "-" if e["meets_target"] is None else ("yes" if e["meets_target"] else "no"),
+                     "-" if diff is None else _e(diff), e["status"] if e["status"] != "ok" else ""])
+    table = markdown_table(["configuration", "engine", "Basilisk's engine", "ours [s]", "Basilisk [s]",
+                            "speedup", "target", "meets target", "final attitude ours vs Basilisk [rad]", "note"],
+                           rows)
+    horizon = (f"Basilisk timed over the first {b['horizon_s']:g} s of the {b['tf_s']:g} s horizon and its wall time "
+               f"multiplied by {b['scale']:g} (per simulated second)" if b["scaled_to_tf"]
+               else f"both over the whole {b['tf_s']:g} s horizon")
+    which = "every configuration of the sweep with Basilisk's semantics" if b["configs"] == "all" \
+        else "Basilisk's own list of configurations"
+    lines = [f"Basilisk timed on {which}; {horizon}. Benchmark numbers of a shared machine, reported, not asserted."]
+    for engine, s in b["per_engine"].items():
+        if s["n_timed"]:
+            lines.append(f"- **{ENGINE_SHORT[engine]}** vs {BASILISK_SHORT[s['basilisk_engine']]}: speedup "
+                         f"{s['speedup_min']:.3g} to {s['speedup_max']:.3g} (median {s['speedup_median']:.3g}); "
+                         f"{s['n_meeting_target']} of {s['n_timed']} configurations at or above the target "
+                         f"{s['target']:g}x; summed wall time {s['ours_wall_sum_s']:.3g} s (ours) vs "
+                         f"{s['basilisk_wall_sum_s']:.3g} s (Basilisk).")
+    return table + "\n\n" + "\n".join(lines)

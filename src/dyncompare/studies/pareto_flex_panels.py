@@ -43,6 +43,8 @@ PARAMETERS = pareto.sweep_parameters(
     rkf45_tols=[1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12],
     rkf78_tols=[1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12],
     compare_workers=[],
+    basilisk_configs="basilisk_sweep",  # Basilisk's BSM took 522 s over its own list at 10 s
+    basilisk_tf=1.0,
 ) + [
     Param("n_segments", 16, "-", "segments per array", kind="int", low=1, high=64),
     Param("panel_k", 120.0, "N m/rad", "stiffness of every joint", low=0.0, low_open=True),
