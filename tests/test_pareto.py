@@ -113,6 +113,8 @@ def test_horizon_must_be_a_whole_number_of_steps():
     (rw, {"timing_trials": 0}, "timing_trials"),
     (flex, {"n_segments": 0}, "n_segments"),
     (rw, {"scheme": "rk4"}, "scheme"),  # unknown parameter
+    (flex, {"basilisk_tf": 0.7}, "basilisk_tf"),  # not a whole number of Basilisk's macro steps
+    (rw, {"basilisk_configs": "some"}, "basilisk_configs"),
 ])
 def test_bad_parameters_value_error_naming_it_nothing_written(module, params, name, tmp_path):
     with pytest.raises(ValueError, match=name):
@@ -265,3 +267,45 @@ def test_assign_workers_keeps_groups_together_and_balances():
     assert abs(load["w1"] - load["w2"]) <= 1.0
     big = [{"group": "a", "cost_estimate_s": 10.0, "compile_estimate_s": 1.0} for _ in range(4)]
     assert set(pareto.assign_workers(big, ["w1", "w2"])) == {"w1", "w2"}  # a group above the share is split
+
+
+# ---------------------------------------------------------------- side by side with Basilisk
+def test_reduced_sweep_side_by_side_with_basilisk(reduced):
+    """Basilisk's engines timed per configuration beside ours (timings reported, not held):
+    every Basilisk-semantics point on both pairs, a speedup in each of our rows, and the
+    final attitudes of each pair the same to round-off for the fixed steps and the BSM
+    (the builders run the same scheme; MuJoCo's adaptive points differ from MJScene's by
+    the tolerance: tests/test_validation_integrators_basilisk.py)."""
+    pytest.importorskip("Basilisk")
+    result, _ = reduced
+    b = result.summary["basilisk_side_by_side"]
+    assert b["included"] and b["reason"] is None and not b["scaled_to_tf"]
+    keys = {c.key for c in pareto.configurations(result.params) if c.variant == "basilisk"}
+    assert {(e["key"], e["engine"]) for e in b["rows"]} == {(k, e) for k in keys for e in pareto.ENGINES}
+    for e in b["rows"]:
+        assert e["status"] == "ok" and e["speedup"] > 0 and e["basilisk_wall_s"] > 0
+        if e["engine"] == "bsm" or e["tol"] is None:
+            assert e["final_attitude_difference_rad"] < 1e-13, e
+        else:
+            assert e["final_attitude_difference_rad"] < 10 * e["tol"], e
+    timed = {(r["key"], r["engine"]): r for r in result.summary["rows"] if r["speedup_vs_basilisk"] is not None}
+    assert set(timed) == {(e["key"], e["engine"]) for e in b["rows"]}
+    assert all(b["per_engine"][e]["n_timed"] == len(keys) for e in pareto.ENGINES)
+
+
+def test_side_by_side_without_basilisk_says_why():
+    p = rw.validate_parameters(include_basilisk=False)
+    rows = [{"key": "k", "engine": "bsm"}]
+    b = pareto.side_by_side(rw.STUDY, p, rows, None, None, "include_basilisk = False")
+    assert not b["included"] and b["reason"] == "include_basilisk = False" and b["rows"] == []
+    assert rows[0]["speedup_vs_basilisk"] is None
+
+
+def test_flex_panels_times_basilisk_on_its_own_list_over_a_shorter_horizon():
+    p = flex.validate_parameters()
+    cs = pareto.basilisk_timed_configs(flex.STUDY, p)
+    assert {c.key for c in cs} == set(flex.BASILISK_SWEEP) and p["basilisk_tf"] == 1.0
+    specs = pareto.plan_basilisk(flex.STUDY, p)
+    assert len(specs) == 2 * len(cs) and all(s["params"]["tf"] == 1.0 for s in specs)
+    assert {s["engine"] for s in specs} == {"basilisk_bsm", "basilisk_mjscene"}
+    assert len(pareto.basilisk_timed_configs(flex.STUDY, {**p, "basilisk_configs": "all"})) > len(cs)
