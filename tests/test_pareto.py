@@ -113,7 +113,7 @@ def test_horizon_must_be_a_whole_number_of_steps():
     (rw, {"timing_trials": 0}, "timing_trials"),
     (flex, {"n_segments": 0}, "n_segments"),
     (rw, {"scheme": "rk4"}, "scheme"),  # unknown parameter
-    (flex, {"basilisk_tf": 0.7}, "basilisk_tf"),  # not a whole number of Basilisk's macro steps
+    (flex, {"basilisk_tf": 0.75}, "basilisk_tf"),  # not a whole number of 0.1 s macro steps
     (rw, {"basilisk_configs": "some"}, "basilisk_configs"),
 ])
 def test_bad_parameters_value_error_naming_it_nothing_written(module, params, name, tmp_path):
