@@ -26,6 +26,16 @@ step of the sweep, or the parameters are refused (:func:`check_horizon`, a ``Val
 naming ``dt``): a run never ends early, as Basilisk's does when ``tf`` is not a multiple
 of its task period.
 
+Side by side with Basilisk (``include_basilisk``, when the basilisk extra is installed):
+after the sweep, Basilisk's ``spacecraft`` and ``MJScene`` are timed on the same
+configurations (every Basilisk-semantics point, or Basilisk's own list with
+``basilisk_configs = "basilisk_sweep"``) under the svIntegrator of the same scheme, step
+and tolerance and the same runtime protocol, over ``basilisk_tf`` (a shorter horizon's
+wall time scaled to ``tf``); each of our rows gets ``basilisk_wall_s`` and
+``speedup_vs_basilisk``, the summary a ``basilisk_side_by_side`` block
+(:func:`side_by_side`). Benchmark numbers: reported, never asserted. That phase is left
+out of the harness figures, like the ``compare_workers`` re-runs.
+
 Every (configuration, engine) is one task (:func:`run_task`) on dask.distributed worker
 processes (a ``LocalCluster`` of ``n_workers`` by default, an existing cluster with
 ``scheduler``), or in this process with ``n_workers = 0``. Each worker process compiles the
