@@ -904,7 +904,8 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
     if results is None:
         return block
     by_key = {(r["key"], r["engine"]): r for r in rows}
-    for res in sorted(results, key=lambda r: (ENGINES.index(r["ours"]), r["key"])):
+    order = {c.key: i for i, c in enumerate(configurations(p))}
+    for res in sorted(results, key=lambda r: (ENGINES.index(r["ours"]), order.get(r["key"], len(order)))):
         ours = by_key.get((res["key"], res["ours"]))
         entry = {"key": res["key"], "scheme": res["scheme"], "dt_s": res["dt"], "tol": res["tol"],
                  "engine": res["ours"], "basilisk_engine": res["engine"], "status": res["status"],
