@@ -79,11 +79,13 @@ def runs():
     return out
 
 
-@pytest.mark.parametrize("engine", list(PAIRS))
-@pytest.mark.parametrize("scheme", [s[0] for s in SCHEMES])
+#: (engine, scheme) pairs expected at round-off: every scheme on the BSM, the fixed-step ones
+#: on MuJoCo (MuJoCo vs MJScene adaptive: test_mujoco_adaptive_within_tolerance and the xfail)
+ROUND_OFF_PAIRS = [(e, s[0]) for e in PAIRS for s in SCHEMES if not (e == "mujoco" and s[0] in ("rkf45", "rkf78"))]
+
+
+@pytest.mark.parametrize("engine, scheme", ROUND_OFF_PAIRS)
 def test_same_scheme_agrees_to_round_off(runs, scheme, engine):
-    if engine == "mujoco" and scheme in ("rkf45", "rkf78"):
-        pytest.skip("MuJoCo vs MJScene adaptive: see test_mujoco_adaptive_within_tolerance")
     d = differences(runs[scheme][engine], runs[scheme][PAIRS[engine]])
     failures = {k: (v, ROUND_OFF[k]) for k, v in d.items() if not v <= ROUND_OFF[k]}
     assert not failures, f"{engine} {scheme} vs Basilisk: {failures}"
