@@ -59,13 +59,12 @@ CONFIGS = {
 }
 
 
-@pytest.mark.parametrize("use_thruster", [True, False], ids=["thruster", "leak"])
-@pytest.mark.parametrize("name", list(CONFIGS))
+@pytest.mark.parametrize("name, use_thruster", [(n, True) for n in CONFIGS] + [("flow-now", False),
+                                                                           ("mass-rate-terms", False)])
 def test_compiled_matches_reference(name, use_thruster):
-    """Every option of VarMassBsm, thrust and leak, on the series.md orbit: every recorded
-    state of the compiled path equals the reference path's to TOL_GROUP of its group."""
-    if not use_thruster and name != "flow-now":
-        pytest.skip("the options act on the thruster's flow and the mass-rate terms; one leak case suffices")
+    """Every option of VarMassBsm with thrust, and the leak with and without the mass-rate
+    terms, on the series.md orbit: every recorded state of the compiled path equals the
+    reference path's to TOL_GROUP of its group."""
     model = VarMassBsm(series_spacecraft(use_thruster), MU_EARTH, **CONFIGS[name])
     y0 = model.initial_state(*series_initial_state(MU_EARTH))
     _, ref = model.propagate(y0, DT, N_STEPS, 10)
