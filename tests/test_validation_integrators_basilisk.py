@@ -112,8 +112,10 @@ def test_mujoco_adaptive_within_tolerance(runs, scheme):
     assert counts.accepted >= 60 and counts.rhs_evaluations > 0
 
 
-@pytest.mark.xfail(strict=True, reason="MJScene renormalizes the quaternion at every propagateState (each stage and "
-                                       "trial solution); our adaptive loop once per macro step: different sequences")
+@pytest.mark.xfail(strict=True, reason="cause not found: renormalizing the quaternions of both trial solutions "
+                                       "before the error test changes nothing (3.27e-9 rad either way, rkf45), and of "
+                                       "the norm groupings tried (per component, qpos|qvel, one) per component is "
+                                       "the closest; the step sequences differ")
 @pytest.mark.parametrize("scheme", ["rkf45", "rkf78"])
 def test_mujoco_adaptive_same_sequence_as_mjscene(runs, scheme):
     d = differences(runs[scheme]["mujoco"], runs[scheme]["basilisk_mjscene"])
