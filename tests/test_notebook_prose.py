@@ -67,6 +67,9 @@ ALLOWED: dict[str, list[tuple[str, str]]] = {
         ("slope -4", "exponent: RK4's order against the cost (cost ~ 1/dt)"),
         (r"d^{-4}", "exponent: the reference's error relative to the smallest step's"),
     ],
+    "scenarioCompareParetoFlexPanels": [
+        ("the 16-segment arrays", "default: the segment count of Basilisk's own sweep, which that sentence is about"),
+    ],
     "benchmarkScaling": [
         ("an exponent below 1", "constant: the exponent of a linear law, the bound a power law fit stays under"),
     ],
