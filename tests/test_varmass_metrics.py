@@ -3,6 +3,8 @@ BSM (compiled path) against the figures series.md quotes for Basilisk."""
 
 from __future__ import annotations
 
+from dyncompare.scenarios import compare_variable_mass as vm
+
 import dataclasses
 import math
 
@@ -84,21 +86,10 @@ def test_depletion_velocity_is_the_derivative_of_the_com():
         assert (err < 1e-3) if ok else (err > 1e-2), (depletion, err)
 
 
-#: series.md's Basilisk figures of the 900 s burn, each with the digits it is quoted to:
-#: our run must reproduce every one to half a unit of its last digit (the 1e-9 agreement
-#: with a Basilisk run from the same description is tests/test_varmass_basilisk.py's).
-SERIES_FIGURES = {
-    "propellant_depleted_fraction": (0.116351, 5e-7),
-    "wet_mass_change_fraction": (0.0581756, 5e-8),
-    "mass_final_kg": (2825.4733, 5e-5),
-    "semi_major_axis_rise_m": (243180.09, 5e-3),
-    "speed_change_m_s": (78.5907, 5e-5),
-    "rocket_delta_v_m_s": (137.54, 5e-3),
-    "angle_to_velocity_frame_rad": (0.7268, 5e-5),
-    "pitch_rate_retention": (0.710, 5e-4),
-    "max_abs_phi_rad": (0.0269, 5e-5),
-    "max_abs_theta_rad": (0.0276, 5e-5),
-}
+#: series.md's Basilisk figures of the 900 s burn, each with the digits it is quoted to (the
+#: scenario's table): our run must reproduce every one to half a unit of its last digit (the
+#: 1e-9 agreement with a Basilisk run from the same description is tests/test_varmass_basilisk.py's).
+SERIES_FIGURES = vm.BASILISK_FIGURES
 
 
 @pytest.fixture(scope="module")

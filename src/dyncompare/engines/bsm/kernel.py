@@ -309,10 +309,10 @@ def mass_properties(y, hub, panels, mats, vecs, n_w_off, chains, chain_work):
 
 # ---------------------------------------------------------------------- rhs helpers
 @jit(inline="always")
-def _gravity_at_com(y, hub, BN, c, tmp, g_N, g_B):
-    """Point-mass gravity at the system CoM into ``g_N`` (N axes) and ``g_B`` (B axes)."""
+def gravity_at_com(y, mu, BN, c, tmp, g_N, g_B):
+    """Point-mass gravity (``mu`` [m^3/s^2], 0: none) at the system CoM (hub origin ``y[Y_R]``
+    plus ``[NB] c``) into ``g_N`` (N axes) and ``g_B`` (B axes)."""
     _matTvec(BN, c, tmp)
-    mu = hub[HUB_MU]
     if mu != 0.0:
         gx, gy, gz = point_mass_acceleration(mu, y[Y_R] + tmp[0], y[Y_R + 1] + tmp[1], y[Y_R + 2] + tmp[2])
     else:
@@ -574,7 +574,7 @@ def rhs(t, y, args, ydot):
     m = mass_properties(y, hub, panels, mats, vecs, n_w, chains, chain_work)
     c = vecs[V_C]
     inertia = mats[M_INERTIA]
-    _gravity_at_com(y, hub, BN, c, tmp, vecs[V_G_N], g_B)
+    gravity_at_com(y, hub[HUB_MU], BN, c, tmp, vecs[V_G_N], g_B)
     _zero_hub_system(A, Bm, Cm, D, v_tr, v_rot)
     _wheel_terms(y, omega, wheels, inp, D, v_rot)
     _panel_terms(y, omega, panels, pan, inp, n_w, g_B, SB, A, Bm, Cm, D, v_tr, v_rot, tmp, tmp2, f)

@@ -26,8 +26,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ...jit import jit
-from ...orbits.gravity import point_mass_acceleration
-from .kernel import _cross, _dot, _hub_derivatives, _matTvec, _matvec, _mrp_to_dcm, _schur_solve, post_step
+from .kernel import _cross, _dot, _hub_derivatives, _matvec, _mrp_to_dcm, _schur_solve, gravity_at_com, post_step
 from .varmass_layout import *  # noqa: F403  (the named slots)
 
 
@@ -469,16 +468,7 @@ def rhs(t, y, args, ydot):
     c = vecs[V_C]
     tmp = vecs[V_TMP]
     g_N, g_B = vecs[V_G_N], vecs[V_G_B]
-    _matTvec(BN, c, tmp)
-    mu = hub[H_MU]
-    if mu != 0.0:
-        gx, gy, gz = point_mass_acceleration(mu, y[Y_R] + tmp[0], y[Y_R + 1] + tmp[1], y[Y_R + 2] + tmp[2])
-    else:
-        gx, gy, gz = 0.0, 0.0, 0.0
-    g_N[0] = gx
-    g_N[1] = gy
-    g_N[2] = gz
-    _matvec(BN, g_N, g_B)
+    gravity_at_com(y, hub[H_MU], BN, c, tmp, g_N, g_B)
     _hub_rows(omega, m, mdot_sc, vecs, mats)
     _tank_terms(model, ws, omega, dyn_mdot)
     _pendulum_terms(y, model, ws, omega, g_B)
