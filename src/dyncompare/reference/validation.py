@@ -107,9 +107,10 @@ BASILISK_INSTALL_HINT = (
     "This table needs the basilisk extra: `pip install -e .[basilisk]` (PyPI bsk==2.12.1) or `make venv-basilisk`"
 )
 
-#: scenarios validated elsewhere: the variable-mass case has Basilisk's BSM only (no MJScene
-#: model), compared with ours in tests/test_basilisk_varmass.py and tests/test_varmass_basilisk.py
-VALIDATED_ELSEWHERE = ("scenarioCompareVariableMass",)
+#: scenarios not among the four-engine CASES -> the module that validates them: the
+#: variable-mass case has Basilisk's BSM only (no MJScene model), so it runs on three engines
+#: (our two and Basilisk's BSM) in its own section of the chapter
+VALIDATED_ELSEWHERE = {"scenarioCompareVariableMass": "dyncompare.reference.validation_varmass"}
 #: the scenarios validated: every registered one with Basilisk's two engines
 SCENARIO_MODULES = {name: info.module for name, info in SCENARIOS.items() if name not in VALIDATED_ELSEWHERE}
 
