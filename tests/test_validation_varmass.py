@@ -140,3 +140,10 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="time grids"):
         W.history_differences(h, shifted)
     assert np.all(W.history_differences(h, h)["attitude_rad"] == 0.0)
+
+
+def test_table_cells_have_no_pipes(short):
+    """The rows go into Markdown pipe tables: a '|' in a cell would split it."""
+    for rows in (W.difference_rows(short), W.burn_rows(short)):
+        header, body = rows
+        assert not any("|" in str(v) for v in header + [x for r in body for x in r])

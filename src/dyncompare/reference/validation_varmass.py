@@ -134,10 +134,10 @@ BURN_METRICS = (
     ("rocket_delta_v_m_s", "rocket-equation delta-v [m/s]"),
     ("angle_to_velocity_frame_rad", "angle to the velocity frame at the end [rad]"),
     ("pitch_rate_retention", "pitch-rate retention [-]"),
-    ("max_abs_rho_x_m", "max |rho_x| [m]"),
-    ("max_abs_rho_y_m", "max |rho_y| [m]"),
-    ("max_abs_phi_rad", "max |phi| [rad]"),
-    ("max_abs_theta_rad", "max |theta| [rad]"),
+    ("max_abs_rho_x_m", "max abs rho_x [m]"),
+    ("max_abs_rho_y_m", "max abs rho_y [m]"),
+    ("max_abs_phi_rad", "max abs phi [rad]"),
+    ("max_abs_theta_rad", "max abs theta [rad]"),
 )
 
 #: Basilisk's sphericalPendulum changes chart after a step where |cos theta| < sqrt(2)/2
