@@ -98,3 +98,28 @@ def test_case_counts_chain_states_and_checks_their_stability():
     assert BsmEngine(case).n_state == 28
     with pytest.raises(ValueError, match="dt"):
         flex_case(32, tf=0.1, dt=0.01, record_dt=None)
+
+
+def test_chain_initial_state_from_the_case_equals_the_descriptions():
+    """The chains' initial joint states given in the case's InitialState (chain_theta,
+    chain_theta_dot) give the trajectories of the same states given in the description,
+    bit for bit, on both engines; a wrong length is refused naming the field."""
+    n = 3
+    rates = [np.array([0.01, -0.02, 0.03]), np.array([0.0, 0.04, -0.01])]
+    by_description = flex_case(n, tf=0.2, dt=1e-3, record_dt=0.1, theta_dot0=rates)
+    plain = flex_case(n, tf=0.2, dt=1e-3, record_dt=0.1)
+    theta = np.concatenate([c.theta0 for c in by_description.spacecraft.chains]) + 0.0
+    theta[4] = math.radians(-3.0)  # another angle than the description's: the case's must win
+    by_case = plain.replace(initial=InitialState(np.zeros(3), np.zeros(3), omega_BN_B=OMEGA0, chain_theta=theta,
+                                                 chain_theta_dot=np.concatenate(rates)))
+    chains = tuple(type(c).from_array(c.name, n, 60.0, 3.0, 600.0, 5.0, tuple(c.r_HB_B), np.eye(3),
+                                      theta0=theta[i * n:(i + 1) * n], theta_dot0=rates[i])
+                   for i, c in enumerate(plain.spacecraft.chains))
+    described = plain.replace(spacecraft=type(plain.spacecraft)(plain.spacecraft.hub, chains=chains))
+    a, b = run_case(by_case), run_case(described)
+    for e in ("bsm", "mujoco"):
+        np.testing.assert_array_equal(a[e].sigma_BN, b[e].sigma_BN)
+        np.testing.assert_array_equal(a[e].extras["chain_theta"], b[e].extras["chain_theta"])
+    assert np.array_equal(by_case.chain_initial(1)[0], theta[n:]) and by_case.chain_state0[1][0] == 0.01
+    with pytest.raises(ValueError, match="chain_theta"):
+        plain.replace(initial=InitialState(np.zeros(3), np.zeros(3), chain_theta=np.zeros(n)))

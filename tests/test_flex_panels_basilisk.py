@@ -151,3 +151,18 @@ def test_benchmark_times_the_three_builds(monkeypatch, tmp_path):
     data = json.loads((tmp_path / "basilisk_runtime.json").read_text())
     assert data["cases"]["flex"]["basilisk_bsm_effector"] == "nHingedRigidBodyStateEffector"
     assert out["cases"]["flex"]["basilisk_ndof_s"] > 0 and "basilisk_ndof_s" not in out["cases"]["hub"]
+
+
+def test_basilisk_builds_take_the_case_chain_initial_state():
+    """Joint angles and rates given in the case (not the description) reach Basilisk's three
+    builds: over 0.2 s each agrees with our BSM to round-off, as with the description's."""
+    c = fx.cases(fx.validate_parameters(n_segments_list=[2], window_s=0.2))["N=2"]
+    theta = np.radians([5.0, -2.0, -4.0, 1.0])
+    rates = np.array([0.01, 0.0, -0.02, 0.03])
+    c = c.replace(initial=dataclasses.replace(c.initial, chain_theta=theta, chain_theta_dot=rates))
+    t = run_case(c, ["bsm", "basilisk_nhinged", "basilisk_ndof", "basilisk_mjscene"])
+    for e in ("basilisk_nhinged", "basilisk_ndof", "basilisk_mjscene"):
+        assert metrics.attitude_difference(t["bsm"].sigma_BN, t[e].sigma_BN).max() < 1e-12, e
+        np.testing.assert_allclose(t[e].extras["chain_theta"][0], theta, rtol=0, atol=1e-15, err_msg=e)
+    assert metrics.attitude_difference(t["bsm"].sigma_BN, run_case(fx.cases(fx.validate_parameters(
+        n_segments_list=[2], window_s=0.2))["N=2"], ["bsm"])["bsm"].sigma_BN).max() > 1e-6  # the state mattered

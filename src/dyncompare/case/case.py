@@ -135,6 +135,15 @@ class Case:
                 raise ValueError(f"{name} = {value!r} is invalid: expected {n} finite numbers (one per "
                                  f"{'wheel' if name == 'wheel_speeds' else 'panel'})")
             fixed[name] = a
+        n_s = sum(c.n_segments for c in sc.chains)
+        for name, given in (("chain_theta", s.chain_theta), ("chain_theta_dot", s.chain_theta_dot)):
+            # empty: the chains' own theta0 / theta_dot0 (read through chain_initial, so that a
+            # case with another spacecraft takes that spacecraft's)
+            a = np.zeros(0) if given is None or np.size(given) == 0 else np.asarray(given, dtype=float).reshape(-1)
+            if a.size and (a.shape != (n_s,) or not np.all(np.isfinite(a))):
+                raise ValueError(f"{name} = {given!r} is invalid: expected {n_s} finite numbers (one per chain "
+                                 "segment, chains in order, root first), or none for the chains' own")
+            fixed[name] = a
         if self.gravity is not None and not np.any(fixed["r_CN_N"]):
             raise ValueError("r_CN_N = [0, 0, 0] is invalid with gravity: the system CoM must be away from the "
                              "gravitating origin [m]")
@@ -198,6 +207,27 @@ class Case:
         n_s = sum(c.n_segments for c in sc.chains)  # chain joints: theta and theta_dot each
         frame = 6 if self.options.mujoco_frame == "com_relative" else 0
         return {"bsm": 12 + n_w + 2 * n_p + 2 * n_s, "mujoco": 7 + 6 + 2 * (n_w + n_p + n_s) + frame}
+
+    def chain_initial(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Initial joint angles [rad] and rates [rad/s] of chain ``k`` (root first): the initial
+        state's ``chain_theta`` / ``chain_theta_dot`` where given, else the chain's own
+        ``theta0`` / ``theta_dot0``."""
+        chains = self.spacecraft.chains
+        start = sum(c.n_segments for c in chains[:k])
+        stop = start + chains[k].n_segments
+        s = self.initial
+        theta = s.chain_theta[start:stop] if s.chain_theta.size else chains[k].theta0
+        theta_dot = s.chain_theta_dot[start:stop] if s.chain_theta_dot.size else chains[k].theta_dot0
+        return np.asarray(theta, dtype=float), np.asarray(theta_dot, dtype=float)
+
+    @property
+    def chain_state0(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every chain's initial joint angles [rad] and rates [rad/s], chains in order
+        (:meth:`chain_initial` concatenated)."""
+        parts = [self.chain_initial(k) for k in range(len(self.spacecraft.chains))]
+        if not parts:
+            return np.zeros(0), np.zeros(0)
+        return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
 
     def describe(self) -> str:
         """One line: parts, gravity, grid."""

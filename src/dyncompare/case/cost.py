@@ -173,8 +173,8 @@ def modes(case) -> list[Mode]:
     for p, th in zip(sc.panels, case.initial.hinge_theta):
         data.qpos[model.jnt_qposadr[model.joint(panel_joint_name(p.name)).id]] = th
     joints = [(panel_joint_name(p.name), p.name) for p in sc.panels]
-    for ch in sc.chains:
-        for i, th in enumerate(ch.theta0):
+    for k, ch in enumerate(sc.chains):
+        for i, th in enumerate(case.chain_initial(k)[0]):
             data.qpos[model.jnt_qposadr[model.joint(chain_joint_name(ch.name, i)).id]] = th
             joints.append((chain_joint_name(ch.name, i), f"{ch.name} joint {i}"))
     mujoco.mj_forward(model, data)

@@ -25,6 +25,10 @@ class InitialState:
         Wheel speeds relative to the hub [rad/s].
     hinge_theta, hinge_theta_dot : ndarray (n_panels,)
         Panel deflections [rad] and rates [rad/s].
+    chain_theta, chain_theta_dot : ndarray (total segments,)
+        Every hinged chain's relative joint angles [rad] and rates [rad/s], chains in order,
+        root first; empty: the chains' own ``theta0``, ``theta_dot0`` (read through
+        :meth:`Case.chain_initial`).
     """
 
     r_CN_N: np.ndarray
@@ -34,6 +38,8 @@ class InitialState:
     wheel_speeds: np.ndarray = field(default_factory=lambda: np.zeros(0))
     hinge_theta: np.ndarray = field(default_factory=lambda: np.zeros(0))
     hinge_theta_dot: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    chain_theta: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    chain_theta_dot: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 def hub_origin_state(r_CN_N, v_CN_N, sigma_BN, omega_BN_B, c_B, c_prime_B) -> tuple[np.ndarray, np.ndarray]:

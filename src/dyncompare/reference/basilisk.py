@@ -399,7 +399,7 @@ CHAIN_EFFECTORS = {"basilisk_bsm": "nHingedRigidBodyStateEffector",
                    "basilisk_ndof": "spinningBodyNDOFStateEffector"}
 
 
-def _chain_nhinged(chain, index: int):
+def _chain_nhinged(chain, index: int, theta0, theta_dot0):
     """One ``nHingedRigidBodyStateEffector`` for a chain: its ``r_HB_B`` and ``dcm_HB`` are
     the chain's root hinge; one ``HingedPanel`` per segment (mass, ``IPntS_S`` the segment
     tensor about its CoM in S axes, ``d``, ``k``, ``c``, rest angle ``theta_0 = 0``, the
@@ -424,18 +424,18 @@ def _chain_nhinged(chain, index: int):
         panel.k = float(chain.k)
         panel.c = float(chain.c)
         panel.theta_0 = 0.0
-        panel.thetaInit = float(chain.theta0[i])
-        panel.thetaDotInit = float(chain.theta_dot0[i])
+        panel.thetaInit = float(theta0[i])
+        panel.thetaDotInit = float(theta_dot0[i])
         eff.addHingedPanel(panel)  # copied into the effector
         panels.append(panel)
     return eff, panels, [eff.nHingedRigidBodyOutMsgs[i] for i in range(chain.n_segments)]
 
 
-def _chain_ndof(chain, index: int):
+def _chain_ndof(chain, index: int, theta0, theta_dot0):
     """One ``spinningBodyNDOFStateEffector`` for a chain, one ``SpinningBody`` link per
     segment: spin axis ``sHat_S = (0, 1, 0)`` (the hinge axis, segment y), ``r_ScS_S =
     (-d, 0, 0)`` (CoM from the link's hinge), ``ISPntSc_S`` the segment tensor, ``k``, ``c``,
-    the initial relative angle and rate; link 0 hangs from the hub at ``r_SP_P = r_HB_B``
+    the initial relative angle and rate (``theta0``, ``theta_dot0``: the case's, per segment); link 0 hangs from the hub at ``r_SP_P = r_HB_B``
     with ``dcm_S0P = [HB]``, link ``i > 0`` from link ``i - 1`` at ``r_SP_P = (-2 d, 0, 0)``
     with ``dcm_S0P = I``. Basilisk rotates link ``i`` from its zero frame by ``+theta_i``
     about ``sHat`` (``[S0 S] = PRV2C(-theta sHat)``), so ``[S_i B] = M2(theta_i) [S_{i-1} B]``,
@@ -459,8 +459,8 @@ def _chain_ndof(chain, index: int):
             link.setDCM_S0P(np.eye(3).tolist())
         link.setK(float(chain.k))
         link.setC(float(chain.c))
-        link.setThetaInit(float(chain.theta0[i]))
-        link.setThetaDotInit(float(chain.theta_dot0[i]))
+        link.setThetaInit(float(theta0[i]))
+        link.setThetaDotInit(float(theta_dot0[i]))
         eff.addSpinningBody(link)  # shared: kept alive in the run's handles
         links.append(link)
     return eff, links, [eff.spinningBodyOutMsgs[i] for i in range(chain.n_segments)]
@@ -607,7 +607,7 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
     chain_parts = []
     add_chain = _chain_ndof if engine == "basilisk_ndof" else _chain_nhinged
     for index, chain in enumerate(sc.chains):
-        eff, segments, msgs = add_chain(chain, index)
+        eff, segments, msgs = add_chain(chain, index, *case.chain_initial(index))
         sco.addStateEffector(eff)
         sim.AddModelToTask(_TASK, eff)
         chain_parts.append((eff, segments))
@@ -771,8 +771,8 @@ def mjscene_initial_hub_state(case: Case):
         from ..engines.bsm.chain import chain_kinematics  # noqa: PLC0415
 
         m_c, mc, mc_prime = m_total, m_total * c, m_total * c_prime
-        for ch in sc.chains:
-            kin = chain_kinematics(ch, ch.theta0, ch.theta_dot0)
+        for k, ch in enumerate(sc.chains):
+            kin = chain_kinematics(ch, *case.chain_initial(k))
             m_c += ch.total_mass
             mc = mc + ch.mass * kin.r.sum(axis=0)
             mc_prime = mc_prime + ch.mass * kin.r_prime.sum(axis=0)
@@ -954,8 +954,9 @@ def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _Is
     # the nested chain bodies of our spec: "<chain>_seg<i>" on hinge "<chain>_hinge<i>" (relative angle)
     chain_joints = [scene.getBody(chain_body_name(ch.name, i)).getScalarJoint(chain_joint_name(ch.name, i))
                     for ch in sc.chains for i in range(ch.n_segments)]
-    chain_theta0 = [float(x) for ch in sc.chains for x in ch.theta0]
-    chain_theta_dot0 = [float(x) for ch in sc.chains for x in ch.theta_dot0]
+    theta0, theta_dot0 = case.chain_state0
+    chain_theta0 = [float(x) for x in theta0]
+    chain_theta_dot0 = [float(x) for x in theta_dot0]
     ch_wheels = [_channel(sim, j.stateDotOutMsg, grid, 0) for j in wheel_joints]
     ch_theta = [_channel(sim, j.stateOutMsg, grid, 0) for j in panel_joints]
     ch_theta_dot = [_channel(sim, j.stateDotOutMsg, grid, 0) for j in panel_joints]

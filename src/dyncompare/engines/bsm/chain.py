@@ -131,11 +131,15 @@ class HingedChainEffector:
     chain : HingedChain
     offset : int
         Index of ``theta_0`` in the state vector.
+    theta0, theta_dot0 : array_like (N,), optional
+        Initial joint angles [rad] and rates [rad/s] (default: the chain's own).
     """
 
-    def __init__(self, chain: HingedChain, offset: int):
+    def __init__(self, chain: HingedChain, offset: int, theta0=None, theta_dot0=None):
         self.chain = chain
         self.offset = int(offset)
+        self.theta0 = np.asarray(chain.theta0 if theta0 is None else theta0, dtype=float)
+        self.theta_dot0 = np.asarray(chain.theta_dot0 if theta_dot0 is None else theta_dot0, dtype=float)
         self.n = chain.n_segments
         self.n_states = 2 * self.n
         self.m = chain.mass
@@ -149,7 +153,7 @@ class HingedChainEffector:
         return [f"theta_{nm}[{i}]" for i in range(self.n)] + [f"theta_dot_{nm}[{i}]" for i in range(self.n)]
 
     def initial_states(self) -> list[float]:
-        return list(self.chain.theta0) + list(self.chain.theta_dot0)
+        return list(self.theta0) + list(self.theta_dot0)
 
     def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(theta, theta_dot)`` of this chain from the full state ``y``."""

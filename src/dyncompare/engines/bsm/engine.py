@@ -41,8 +41,8 @@ class BsmEngine(Engine):
 
     The hub inertia used is ``spacecraft.bsm_hub_inertia`` (core + locked wheel tensors);
     wheels are balanced (massless), panels are hinged bodies, chains are serial hinged
-    segments (:mod:`.chain`; their initial joint states are the description's ``theta0``,
-    ``theta_dot0``). A ``translational_only`` case
+    segments (:mod:`.chain`; their initial joint states are the case's ``chain_theta``,
+    ``chain_theta_dot``). A ``translational_only`` case
     is Basilisk's ``pointMassTranslationalOnly`` hub: state ``r_BN_N, v_BN_N``.
 
     Parameters
@@ -80,8 +80,8 @@ class BsmEngine(Engine):
             offset += 2
         #: state index of each chain's theta_0 (theta (N) then theta_dot (N) follow)
         self.chain_offsets: list[int] = []
-        for ch in spacecraft.chains:
-            self.effectors.append(HingedChainEffector(ch, offset))
+        for k, ch in enumerate(spacecraft.chains):
+            self.effectors.append(HingedChainEffector(ch, offset, *case.chain_initial(k)))
             self.chain_offsets.append(offset)
             offset += 2 * ch.n_segments
         self.n_state = 6 if self.translational_only else offset

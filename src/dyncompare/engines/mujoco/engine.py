@@ -281,9 +281,8 @@ class MujocoMultibodyEngine(_MujocoEngine):
         self._panel_q, self._panel_v = self._joint_addresses([panel_joint_name(p.name) for p in sc.panels])
         chain_joints = [chain_joint_name(c.name, i) for c in sc.chains for i in range(c.n_segments)]
         self._chain_q, self._chain_v = self._joint_addresses(chain_joints)
-        #: initial chain joint angles [rad] and rates [rad/s] (the descriptions' theta0, theta_dot0)
-        self._chain_theta0 = np.concatenate([c.theta0 for c in sc.chains]) if sc.chains else np.zeros(0)
-        self._chain_theta_dot0 = np.concatenate([c.theta_dot0 for c in sc.chains]) if sc.chains else np.zeros(0)
+        #: initial chain joint angles [rad] and rates [rad/s] (the case's, chains in order)
+        self._chain_theta0, self._chain_theta_dot0 = case.chain_state0
 
     def _joint_addresses(self, names: list[str]) -> tuple[np.ndarray, np.ndarray]:
         ids = [self.model.joint(n).id for n in names]
