@@ -16,12 +16,9 @@ recorded, so the scenario has no ``record_dt``; ``dt`` is the largest step the r
 allows. The DOF axis of the rows and figure is Basilisk's script's, ``6 + 4 N`` (the
 mechanical degrees of freedom are 6 + 2 N).
 
-Measured at the defaults (8 s): BSM vs MuJoCo hub attitude 4.2e-13 rad at N = 1, then
-4.9e-14, 2.4e-15, 3.3e-15, 1.5e-14, 3.4e-14 rad (N = 32). At N = 1 (dt = 0.01 s) it is the
-difference of the two attitude parameterizations' RK4 errors (2.6e-14 at dt = 0.005 s,
-4.2e-15 at 0.0025 s), and Basilisk's own nHinged vs MJScene pair shows the same 4.15e-13;
-from N = 4 on, round-off. Basilisk's three builds (:mod:`dyncompare.reference.basilisk`) and
-the validation chapter compare the same cases against Basilisk.
+At N = 1 the difference of the two attitude parameterizations' RK4 errors dominates;
+from N = 4 on it is round-off (the notebook shows the numbers). Basilisk's three builds
+(:mod:`dyncompare.reference.basilisk`) and the validation chapter compare the same cases.
 """
 
 from __future__ import annotations
