@@ -15,7 +15,7 @@ from dyncompare.integrator import (
     RK4, RKF45, RKF78, SCHEMES, ButcherTableau, PropagationError, propagate_adaptive, propagate_fixed_step,
     rk_step,
 )
-from dyncompare.integrator.adaptive import max_relative_error, next_step, squared_norm
+from dyncompare.integrator.adaptive import max_relative_error, max_relative_error_groups, next_step, squared_norm
 from dyncompare.jit import JIT_ENABLED, jit
 
 needs_jit = pytest.mark.skipif(not JIT_ENABLED, reason="numba disabled")
@@ -163,6 +163,64 @@ def test_max_relative_error_uses_the_new_kept_state_and_groups():
     y_other[2] = math.nan
     assert math.isnan(max_relative_error(y_new, y_other, bounds, 1e-6, 1e-8, diff))  # nan is not skipped
     assert max_relative_error(y_new, y_new, bounds, 1e-6, 1e-8, diff) == 0.0
+
+
+def test_a_group_without_relative_tolerance_uses_abs_tol_alone():
+    """MJScene's qpos/qvel with a free body: relTol 0, so a group's tolerance is abs_tol."""
+    y_new = np.array([3.0, 4.0, 0.5, -2.0])
+    y_other = np.array([3.0 + 3e-6, 4.0 - 4e-6, 0.5, -2.0 + 1e-7])
+    bounds, diff = np.array([0, 2, 3, 4]), np.empty(4)
+    got = max_relative_error_groups(y_new, y_other, bounds, np.array([1e-6, 1e-6, 0.0]), 1e-8, diff)
+    assert got == pytest.approx(1e-7 / 1e-8, rel=1e-9)  # group 2: |err| / abs_tol
+    same = max_relative_error_groups(y_new, y_other, bounds, np.full(3, 1e-6), 1e-8, diff)
+    assert same == max_relative_error(y_new, y_other, bounds, 1e-6, 1e-8, diff) < got
+
+
+@jit
+def _decay(t, y, args, ydot):
+    ydot[0] = -y[0]
+    ydot[1] = -y[1] * y[1]
+
+
+@jit
+def _count_and_pin(y, args):
+    """Counts its calls and pins y[1] to 1 (a projection, as the quaternion normalization)."""
+    args[0][0] += 1.0
+    y[1] = 1.0
+    return 0
+
+
+@pytest.mark.parametrize("compiled", [pytest.param(True, marks=needs_jit), False])
+def test_relative_off_and_trial_projection(compiled):
+    """``relative_off`` all False is the default bit for bit, all True tightens the steps
+    (more work); ``project_trials`` applies post_step to both trial solutions of every step
+    (2 calls per trial step, besides once per macro step), so the projected component has
+    no error and every accepted sub-step is projected."""
+    base = run_kepler(RKF45, 1e-6, compiled=compiled)
+    same = run_kepler(RKF45, 1e-6, compiled=compiled, relative_off=np.array([False, False]))
+    np.testing.assert_array_equal(base[2], same[2])
+    assert base[4] == same[4]
+    tight = run_kepler(RKF45, 1e-6, compiled=compiled, relative_off=np.array([True, True]))
+    assert tight[4].rhs_evaluations > base[4].rhs_evaluations
+    with pytest.raises(ValueError, match="relative_off must be 2 booleans"):
+        run_kepler(RKF45, 1e-6, compiled=compiled, relative_off=np.array([True]))
+    rhs, post = (_decay, _count_and_pin) if compiled else (_decay.py_func, _count_and_pin.py_func)
+    n, y0 = 4, np.array([1.0, 1.0])
+    runs = {}
+    for project in (False, True):
+        args = (np.zeros(1),)
+        _, _, final, _, counts = propagate_adaptive(
+            RKF45, rhs, None, post, y0, 0.5, n, 0, args, rel_tol=1e-9, abs_tol=1e-9,
+            norm_groups=np.array([0, 1, 2]), project_trials=project, compiled=compiled, progress=False)
+        trials = counts.accepted + counts.rejected
+        assert args[0][0] == (2 * trials + n if project else n)
+        runs[project] = (final, counts)
+    # pinned trial solutions: y[1] stays 1 within each macro step, its error is 0, and y[0]
+    # (exp decay, unaffected by y[1]) needs fewer steps than with y[1] decaying freely
+    assert runs[True][1].rhs_evaluations < runs[False][1].rhs_evaluations
+    # (global error of the propagated 4th-order solution: ~ steps x tol, measured 6.6e-8)
+    np.testing.assert_allclose(runs[True][0][0], math.exp(-2.0), rtol=1e-6)
+    assert runs[True][0][1] == runs[False][0][1] == 1.0
 
 
 @pytest.mark.parametrize("fn", [next_step, getattr(next_step, "py_func", next_step)], ids=["compiled", "py"])

@@ -17,16 +17,19 @@ step and tolerance.
   <= 8.0e-17 rad/s, hinges <= 2.7e-16 rad, wheels <= 2.2e-15 rad/s),
   which a different sequence cannot (it leaves a difference of the size of the local
   errors, >= 1e-12 here: tests/test_integrator_basilisk.py).
-- Adaptive, MuJoCo vs ``MJScene``: *not* the same sequence. The final states differ by
-  the size of the tolerance (measured 3.3e-9 rad / hinges 1.7e-8 rad at rkf45 1e-8,
-  2.6e-11 / 1.2e-10 rad at rkf78 1e-10, 30 s), far above round-off. The likely cause (not
-  yet isolated): bsk 2.12.1's ``MJScene`` integrates one bulk qpos state whose
-  ``propagateState`` renormalizes every quaternion block on every call -- each stage state
-  and each trial solution -- so its error estimate for the quaternion is the difference
-  of two unit quaternions and its accepted sub-steps are renormalized, where our loop
-  normalizes once per macro step (``post_step``). Held here to the tolerance
-  (both are solutions within it), and the round-off agreement is a strict xfail that
-  will report when the semantics are made to match.
+- Adaptive, MuJoCo vs ``MJScene``: the same sequence, to the same round-off bounds
+  (measured, same cases: attitude <= 2.7e-15 rad, rate <= 1.6e-16 rad/s, hinges <= 4.9e-16
+  rad, wheels <= 8.0e-15 rad/s). It takes two of MJScene's semantics (bsk 2.12.1,
+  ``MJScene::initializeDynamics`` and ``MJQPosStateData::propagateState``), both in our
+  MuJoCo engine: (1) with a free body under an adaptive integrator, MJScene sets the
+  relative tolerance of its qpos and qvel states to 0, so each component's tolerance is
+  ``absTol`` alone (``relative_tolerance_off``); (2) its high-order attitude mode
+  renormalizes the quaternion of every state it propagates, both trial solutions included,
+  so the error test and every accepted sub-step see a unit quaternion
+  (``projects_trial_steps``). Without (1) the sequences differ (3.3e-9 rad / hinges 1.7e-8
+  rad at rkf45 1e-8, 2.6e-11 / 1.2e-10 rad at rkf78 1e-10, 30 s); with (1) alone the rates
+  and hinges agree to round-off but the attitude keeps 1.7e-12 rad (rkf45), the
+  un-normalized sub-steps' drift. Both are far above the bounds, so the test can fail.
 
 Needs PyPI ``bsk==2.12.1``; skipped otherwise.
 """
@@ -79,9 +82,8 @@ def runs():
     return out
 
 
-#: (engine, scheme) pairs expected at round-off: every scheme on the BSM, the fixed-step ones
-#: on MuJoCo (MuJoCo vs MJScene adaptive: test_mujoco_adaptive_within_tolerance and the xfail)
-ROUND_OFF_PAIRS = [(e, s[0]) for e in PAIRS for s in SCHEMES if not (e == "mujoco" and s[0] in ("rkf45", "rkf78"))]
+#: (engine, scheme) pairs expected at round-off: every scheme on both engines
+ROUND_OFF_PAIRS = [(e, s[0]) for e in PAIRS for s in SCHEMES]
 
 
 @pytest.mark.parametrize("engine, scheme", ROUND_OFF_PAIRS)
@@ -112,14 +114,19 @@ def test_mujoco_adaptive_within_tolerance(runs, scheme):
     assert counts.accepted >= 60 and counts.rhs_evaluations > 0
 
 
-@pytest.mark.xfail(strict=True, reason="cause not found: renormalizing the quaternions of both trial solutions "
-                                       "before the error test changes nothing (3.27e-9 rad either way, rkf45), and of "
-                                       "the norm groupings tried (per component, qpos|qvel, one) per component is "
-                                       "the closest; the step sequences differ")
 @pytest.mark.parametrize("scheme", ["rkf45", "rkf78"])
-def test_mujoco_adaptive_same_sequence_as_mjscene(runs, scheme):
-    d = differences(runs[scheme]["mujoco"], runs[scheme]["basilisk_mjscene"])
-    assert d["attitude_rad"] <= ROUND_OFF["attitude_rad"], d
+def test_mujoco_adaptive_takes_mjscenes_tolerances_and_projection(runs, scheme):
+    """The two MJScene semantics that make the sequence the same are on in our MuJoCo
+    engine (module docstring): every qpos/qvel component absolute-only, the quaternion
+    renormalized on both trial solutions; the BSM keeps Basilisk's spacecraft semantics."""
+    from dyncompare.runner import build_engine  # noqa: PLC0415
+
+    case = rw_case(scheme, 0.5, 1e-8, 1.0)
+    mj, bsm = build_engine(case, "mujoco"), build_engine(case, "bsm")
+    off = mj.relative_tolerance_off()
+    assert off is not None and off.all() and off.size == len(mj.state_names())
+    assert mj.projects_trial_steps()
+    assert bsm.relative_tolerance_off() is None and not bsm.projects_trial_steps()
 
 
 def test_options_basilisk_cannot_run_are_refused():

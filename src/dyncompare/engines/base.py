@@ -114,6 +114,19 @@ class Engine(ABC):
         state component, as MJScene does; the BSM overrides it with Basilisk's grouping."""
         return np.arange(len(self.state_names()) + 1, dtype=np.int64)
 
+    def relative_tolerance_off(self) -> np.ndarray | None:
+        """State components whose adaptive tolerance is ``abs_tol`` alone (relative
+        tolerance 0), boolean, shape (n,); None (the default): none. A property of the
+        engine's tolerances, not of the grouping: it applies under both ``error_norm``
+        choices (a group is absolute-only when all its components are)."""
+        return None
+
+    def projects_trial_steps(self) -> bool:
+        """Whether the adaptive loop applies the engine's ``post_step`` to both trial
+        solutions of every step (before the error test) as well as after each macro step;
+        False (the default): only after each macro step."""
+        return False
+
     def propagate(self, grid: TimeGrid | None = None, compiled: bool | None = None) -> Trajectory:
         """Propagate from the initial state with the shared RK4 and return the outputs.
 
@@ -146,9 +159,13 @@ class Engine(ABC):
             )
         else:
             groups = self.norm_groups() if case.error_norm == "basilisk" else Engine.norm_groups(self)
+            off = self.relative_tolerance_off()
+            if off is not None:
+                off = np.array([bool(np.all(off[lo:hi])) for lo, hi in zip(groups[:-1], groups[1:])])
             t_s, states, final, switches, counts = propagate_adaptive(
                 tableau, rhs, pre_step, post_step, y0, h, n_steps, grid.record_every, args, rel_tol=case.tol,
-                abs_tol=case.tol, norm_groups=groups, extrapolate=case.extrapolate, compiled=compiled,
+                abs_tol=case.tol, norm_groups=groups, relative_off=off,
+                project_trials=self.projects_trial_steps(), extrapolate=case.extrapolate, compiled=compiled,
                 state_names=self.state_names(), engine=self.name,
             )
         runtime = time.perf_counter() - start

@@ -9,13 +9,17 @@ Basilisk's series), one call per macro step (the task period ``macro_h``):
    solution ``y1`` (weights ``b``: the **lower** order, 4th for RKF45, 7th for RKF78) and
    the embedded one ``y1_hat``; the error of group ``g`` (a slice of the state, one per
    Basilisk state vector or per component) is ``||y1_g - y1_hat_g||_2``, its tolerance
-   ``||y1_g||_2 rel_tol + abs_tol`` -- the norm of the *new propagated* state, as Basilisk
-   takes the norm of the state it would keep; ``err = max_g error_g / tolerance_g``;
+   ``||y1_g||_2 rel_tol_g + abs_tol`` -- the norm of the *new propagated* state, as Basilisk
+   takes the norm of the state it would keep (``rel_tol_g`` is ``rel_tol``, or 0 for a
+   group flagged ``relative_off``: Basilisk's state-specific ``relTol``, which MJScene
+   zeroes for qpos and qvel when the scene has a free body); ``err = max_g error_g / tolerance_g``;
 3. accepted when ``err <= 1`` (``t += h``, ``y = y1``); in either case
    ``h = 0.9 h (1 / err)^(1/p)`` (``p`` = ``error_order``: 5 or 8), clamped to
    ``[0.1 h, 4 h]`` and then to the time left in the macro step;
 4. ``post_step(y, args)`` once, after the macro step (Basilisk's post-integration hook
-   runs once per task step).
+   runs once per task step); with ``project_trials`` also on both trial solutions of
+   every step, before the error test (MJScene's ``MJQPosStateData::propagateState``
+   renormalizes the quaternions of every state it propagates, trial solutions included).
 
 ``extrapolate=True`` propagates the higher-order solution instead (local extrapolation);
 the tolerance then uses its norm.
@@ -118,8 +122,8 @@ def squared_norm(x, lo, hi):
 
 
 @jit(nrt=False)
-def max_relative_error(y_new, y_other, bounds, rel_tol, abs_tol, diff):
-    """``max_g ||(y_new - y_other)_g|| / (||y_new_g|| rel_tol + abs_tol)``; nan if any
+def max_relative_error_groups(y_new, y_other, bounds, rel_tols, abs_tol, diff):
+    """``max_g ||(y_new - y_other)_g|| / (||y_new_g|| rel_tols[g] + abs_tol)``; nan if any
     group's ratio is nan.
 
     Parameters
@@ -130,8 +134,10 @@ def max_relative_error(y_new, y_other, bounds, rel_tol, abs_tol, diff):
         The embedded solution.
     bounds : ndarray of int64, shape (G + 1,)
         Group ``g`` is ``[bounds[g], bounds[g + 1])``.
-    rel_tol, abs_tol : float
-        Tolerances (> 0).
+    rel_tols : ndarray, shape (G,)
+        Relative tolerance of each group (>= 0; Basilisk's state-specific ``relTol``).
+    abs_tol : float
+        Absolute tolerance (> 0).
     diff : ndarray, shape (n,)
         Scratch, left holding ``y_new - y_other``.
     """
@@ -148,12 +154,19 @@ def max_relative_error(y_new, y_other, bounds, rel_tol, abs_tol, diff):
         else:
             e = math.sqrt(squared_norm(diff, lo, hi))
             s = math.sqrt(squared_norm(y_new, lo, hi))
-        ratio = e / (s * rel_tol + abs_tol)
+        ratio = e / (s * rel_tols[g] + abs_tol)
         if ratio != ratio:
             return ratio
         if worst < ratio:
             worst = ratio
     return worst
+
+
+def max_relative_error(y_new, y_other, bounds, rel_tol, abs_tol, diff):
+    """:func:`max_relative_error_groups` with the same relative tolerance ``rel_tol`` (a
+    float) for every group."""
+    rel_tols = np.full(np.asarray(bounds).shape[0] - 1, float(rel_tol))
+    return max_relative_error_groups(y_new, y_other, bounds, rel_tols, abs_tol, diff)
 
 
 @jit(nrt=False)
@@ -176,7 +189,8 @@ def next_step(h, err, inv_p, time_left):
 
 @jit(cache=False, nrt=False)
 def _adaptive_loop(step, rhs, pre_step, post_step, s, p, t0, y, macro_h, k_start, k_stop, record_every, args,
-                   rel_tol, abs_tol, bounds, h_min, records, n_rec, work, sol, diff, counts, fail):
+                   rel_tols, abs_tol, bounds, h_min, records, n_rec, work, sol, diff, counts, fail,
+                   project):
     """Macro steps ``k_start .. k_stop - 1`` (macro step ``k`` starts at ``t0 + k macro_h``).
 
     Records ``y`` after every macro step whose count is a multiple of ``record_every``
@@ -184,7 +198,8 @@ def _adaptive_loop(step, rhs, pre_step, post_step, s, p, t0, y, macro_h, k_start
     accepted, rejected). Returns ``(status, kind, n_recorded, post_step_total)``:
     ``status`` -1 on success, else the 1-based failed macro step; ``kind`` 0 for a
     non-finite state, 1 for a step size that fell below ``h_min`` (then ``fail`` holds
-    the time, the error ratio and the step size).
+    the time, the error ratio and the step size). ``project``: apply ``post_step`` to both
+    trial solutions of every step, before the error test (its return value is not counted).
     """
     n = y.shape[0]
     inv_p = 1.0 / p
@@ -198,7 +213,10 @@ def _adaptive_loop(step, rhs, pre_step, post_step, s, p, t0, y, macro_h, k_start
         while t < t_end:
             step(rhs, t, y, h, args, work, sol)
             counts[0] += s
-            err = max_relative_error(sol[0], sol[1], bounds, rel_tol, abs_tol, diff)
+            if project:
+                post_step(sol[0], args)
+                post_step(sol[1], args)
+            err = max_relative_error_groups(sol[0], sol[1], bounds, rel_tols, abs_tol, diff)
             accepted = err <= 1.0
             if accepted:
                 t += h
@@ -239,6 +257,8 @@ def propagate_adaptive(
     rel_tol: float,
     abs_tol: float,
     norm_groups,
+    relative_off=None,
+    project_trials: bool = False,
     extrapolate: bool = False,
     compiled: bool,
     t0: float = 0.0,
@@ -273,6 +293,13 @@ def propagate_adaptive(
         Group boundaries ``0 = b_0 < b_1 < ... < b_G = n``; group ``g`` is
         ``y[b_g:b_{g+1}]`` (BSM: one group per registered state vector; MJScene: one per
         component).
+    relative_off : array of bool, shape (G,), optional
+        Groups whose tolerance is ``abs_tol`` alone (relative tolerance 0), as MJScene
+        sets for its qpos and qvel states when the scene has a free body; default none.
+    project_trials : bool
+        Apply ``post_step`` to both trial solutions of every step, before the error test
+        and so also to every accepted sub-step (MJScene's qpos ``propagateState``
+        renormalizes the quaternions of every state it propagates); default False.
     extrapolate : bool
         Propagate the higher-order solution (local extrapolation) instead of the lower.
     compiled : bool
@@ -322,6 +349,12 @@ def propagate_adaptive(
     if y.ndim != 1 or y.size == 0:
         raise ValueError(f"y0 must be a non-empty 1-D state vector, got shape {y.shape}")
     bounds = check_norm_groups(norm_groups, y.size)
+    rel_tols = np.full(bounds.size - 1, rel_tol)
+    if relative_off is not None:
+        off = np.asarray(relative_off)
+        if off.dtype != np.bool_ or off.shape != rel_tols.shape:
+            raise ValueError(f"relative_off must be {rel_tols.size} booleans (one per norm group), got {relative_off!r}")
+        rel_tols[off] = 0.0
 
     n_rec = n_macro // record_every + 1 if record_every > 0 else 0
     records = np.empty((max(n_rec, 1), y.size))
@@ -350,8 +383,8 @@ def propagate_adaptive(
         state["got"] = 1
 
     def run(k_start: int, k_stop: int) -> int:
-        rest = (tab.stages, p, t0, y, macro_h, k_start, k_stop, record_every, args, rel_tol, abs_tol, bounds, h_min,
-                records, state["got"], work, sol, diff, counts, fail)
+        rest = (tab.stages, p, t0, y, macro_h, k_start, k_stop, record_every, args, rel_tols, abs_tol, bounds, h_min,
+                records, state["got"], work, sol, diff, counts, fail, bool(project_trials))
         status, state["kind"], state["got"], done = (cached(*rest) if cached is not None
                                                      else loop(step, rhs, pre, post_step, *rest))
         state["total"] += done

@@ -130,6 +130,26 @@ class _MujocoEngine(Engine):
         frame = [f"frame.{n}[{i}]" for n in ("r_ON_N", "v_ON_N") for i in range(3)] if self.com_relative else []
         return names_q + names_v + frame
 
+    def relative_tolerance_off(self) -> np.ndarray | None:
+        """Every ``qpos`` and ``qvel`` component when the model has a free joint, else None:
+        bsk 2.12.1's ``MJScene`` (``initializeDynamics``) sets the relative tolerance of its
+        ``mujocoQpos`` and ``mujocoQvel`` states to 0 under an adaptive integrator whenever a
+        body is free, so each component's tolerance is ``absTol`` alone. The frame states of
+        the ``com_relative`` frame (not MJScene's) keep the relative tolerance."""
+        m = self.model
+        if not np.any(m.jnt_type == mujoco.mjtJoint.mjJNT_FREE):
+            return None
+        off = np.zeros(len(self.state_names()), dtype=bool)
+        off[: m.nq + m.nv] = True
+        return off
+
+    def projects_trial_steps(self) -> bool:
+        """True: ``post_step`` (each free-joint quaternion divided by its norm) on both trial
+        solutions of every adaptive step, as bsk 2.12.1's ``MJQPosStateData::propagateState``
+        (high-order attitude mode) renormalizes the quaternions of every state it
+        propagates, so MJScene's error test and its accepted sub-steps see unit quaternions."""
+        return True
+
     def _compiled(self, compiled: bool) -> bool:
         return bool(compiled) and JIT_ENABLED and _k.capi.AVAILABLE
 
