@@ -58,29 +58,29 @@ def plot_results(mu: float, bsm: VarMassHistory, mj: VarMassHistory, mj_other: V
     ax1.set_xlabel("time [s]")
     figs["fuelMass"] = fig
 
-    fig, axes = new_figure(3, 1, sharex=True, figsize=(7.0, 6.0))
+    fig, axes = new_figure(3, 1, sharex=True, figsize=(8.5, 6.0))
     for i, ax in enumerate(axes):
         _pair(ax, t, bsm.omega_BN_B[:, i] * 1e3, mj.omega_BN_B[:, i] * 1e3)
         ax.set_ylabel(f"omega_{_COMPONENTS[i]} [mrad/s]")
     axes[0].set_title("Body rate omega_BN_B")
-    axes[0].legend(loc="best")
+    axes[0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)  # beside the data, not over it
     axes[-1].set_xlabel("time [s]")
     figs["rate"] = fig
 
-    fig, (ax0, ax_z, ax1) = new_figure(3, 1, sharex=True, figsize=(7.0, 7.0))
+    fig, (ax0, ax_z, ax1) = new_figure(3, 1, sharex=True, figsize=(9.0, 7.0))
     for i in range(bsm.rho.shape[1]):  # the z damper: its large initial offset on its own axes
         _pair(ax_z if i == 2 else ax0, t, bsm.rho[:, i] * 1e3, mj.rho[:, i] * 1e3, f", rho_{_COMPONENTS[i]}")
     ax0.set_ylabel("rho_x, rho_y [mm]")
     ax0.set_title("Slosh: spring-mass-dampers and spherical pendulum")
     ax_z.set_ylabel("rho_z [mm]")
     for ax in (ax0, ax_z):
-        ax.legend(loc="lower right", fontsize=7, ncol=2)
+        ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=7)
     _pair(ax1, t, bsm.phi, mj.phi, ", phi")
     ax1.plot(t, bsm.theta, color=PALETTE["analytic"], lw=3.0, alpha=0.45, label=f"{LABELS['bsm']}, theta")
     ax1.plot(t, mj.theta, color=PALETTE["cross"], lw=1.0, ls="--", label=f"{LABELS['mujoco']}, theta")
     ax1.set_ylabel("pendulum angles [rad]")
     ax1.set_xlabel("time [s]")
-    ax1.legend(loc="lower right", fontsize=7, ncol=2)
+    ax1.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=7)
     figs["slosh"] = fig
 
     fig, ax = new_figure()
