@@ -150,3 +150,18 @@ def test_defaults_reproduce_basilisk_figures():
     vm.check(result.summary, result.params)
     assert result.summary["mujoco"]["angle_to_velocity_frame_rad"] == pytest.approx(0.7455, abs=1e-3)
     assert dataclasses.is_dataclass(result.trajectories["main"]["bsm"].extras["history"])
+
+
+def test_documented_figures_are_the_scenarios():
+    """The book's findings table reads Basilisk's documented figures as a literal
+    (dyncompare.reference.basilisk_scenarios, parsed without import); they are the scenario's."""
+    import ast  # noqa: PLC0415
+
+    from dyncompare.paths import PACKAGE_DIR  # noqa: PLC0415
+
+    tree = ast.parse((PACKAGE_DIR / "reference" / "basilisk_scenarios.py").read_text())
+    figures = next(ast.literal_eval(n.value) for n in tree.body if isinstance(n, ast.AnnAssign | ast.Assign)
+                   and any(getattr(t, "id", None) == "BASILISK_REFERENCE_FIGURES"
+                           for t in ([n.target] if isinstance(n, ast.AnnAssign) else n.targets)))
+    for key, value in figures["scenarioCompareVariableMass"].items():
+        assert value == vm.BASILISK_FIGURES[key][0], key

@@ -42,7 +42,10 @@ OVERVIEW_DISPLAY: tuple[tuple[str, str], ...] = (
 
 #: The landing page's headline results: (scenario, regime, what, our JSON key, where the
 #: Basilisk value is in a validationBasilisk.json case, key of the documented figure).
-HEADLINES: tuple[tuple[str, str | None, str, str, tuple[str, ...], str], ...] = (
+#: a Basilisk path of :data:`HEADLINES` starting here is read from the top of
+#: ``validationBasilisk.json``, not from the scenario's case there
+VALIDATION_ROOT = "/"
+HEADLINES: tuple[tuple[str, str | None, str, str | tuple[str, ...], tuple[str, ...], str], ...] = (
     ("scenarioCompareOrbit", None, "CoM vs Kepler, BSM [m]", "bsm_vs_kepler_max_m",
      ("vs_truth", "basilisk_bsm"), "bsm_vs_kepler_max_m"),
     ("scenarioCompareOrbit", None, "CoM, BSM vs MuJoCo [m]", "cross_engine_position_max_m",
@@ -62,6 +65,10 @@ HEADLINES: tuple[tuple[str, str | None, str, str, tuple[str, ...], str], ...] = 
     ("scenarioCompareOrbitMultibody", "extended", "wheel speeds, BSM vs MuJoCo [rad/s]",
      "cross_engine_wheel_speed_max_radps", ("cross_engine_basilisk", "wheel_speed_radps"),
      "cross_engine_wheel_speed_max_radps"),
+    # Basilisk has this case on its BSM only: its figure is the BSM's, from the validation's own section
+    ("scenarioCompareVariableMass", None, "angle to the velocity frame at the end, BSM [rad]",
+     ("bsm", "angle_to_velocity_frame_rad"), (VALIDATION_ROOT, "variable_mass", "burn", "basilisk_bsm",
+                                              "angle_to_velocity_frame_rad"), "angle_to_velocity_frame_rad"),
 )
 
 #: The runtime CSVs that are not ``<notebook>_runtime.csv``: file -> (title, caption).
@@ -248,6 +255,7 @@ def findings_rows(results_dir: Path, scenarios, documented: dict | None = None) 
     results_dir = Path(results_dir)
     documented = documented_figures() if documented is None else documented
     cases, _ = validation_cases(results_dir)
+    validation, _ = read_json(results_dir / "validationBasilisk.json")
     infos = {info.name: info for info in scenarios}
     rows = []
     for scenario, regime, quantity, key, basilisk_path, doc_key in HEADLINES:
@@ -256,17 +264,22 @@ def findings_rows(results_dir: Path, scenarios, documented: dict | None = None) 
         problems = []
         data, problem = read_json(results_dir / f"{scenario}.json")
         block = data.get(regime) if (data is not None and regime) else data
+        path = (key,) if isinstance(key, str) else tuple(key)
+        found = _dig(block, path) if isinstance(block, dict) else None
         if data is None:
             ours = NOT_RUN if problem == NOT_RUN else "invalid results file"
             if problem != NOT_RUN:
                 problems.append(f"{scenario}.json is {problem}")
-        elif not isinstance(block, dict) or key not in block:
+        elif found is None:
             ours = "missing from results"
-            problems.append(f"{scenario}.json has no {regime + '.' if regime else ''}{key}")
+            problems.append(f"{scenario}.json has no {regime + '.' if regime else ''}{'.'.join(path)}")
         else:
-            ours = format_value(block[key])
-        case = _validation_case(cases, scenario, regime)
-        value = _dig(case, basilisk_path) if case is not None else None
+            ours = format_value(found)
+        if basilisk_path[0] == VALIDATION_ROOT:
+            value = _dig(validation, basilisk_path[1:]) if validation is not None else None
+        else:
+            case = _validation_case(cases, scenario, regime)
+            value = _dig(case, basilisk_path) if case is not None else None
         basilisk = format_value(value) if isinstance(value, (int, float)) else NOT_RUN
         fig = documented.get(scenario, {})
         fig = fig.get(regime, {}) if regime else fig

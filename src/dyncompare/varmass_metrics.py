@@ -1,8 +1,8 @@
-"""Metrics of the orbit-raising burn (scenarioCompareVariableMass, series.md).
+"""Metrics of the orbit-raising burn (scenarioCompareVariableMass, as Basilisk's series documents them).
 
 Engine-agnostic: :class:`VarMassHistory` holds the sampled quantities of one run (our BSM
 fills it from its states with :func:`history_from_states`; a Basilisk run or another
-engine fills it from its own outputs), :func:`burn_metrics` reduces it to the series.md
+engine fills it from its own outputs), :func:`burn_metrics` reduces it to the series'
 metrics. SI units throughout; arrays have one row per sample.
 
 Two orbit points: Basilisk's script forms the semi-major axis and the speed change from the
@@ -110,7 +110,7 @@ def rocket_delta_v(isp: float, m0: float, m1: float) -> float:
 
 
 def burn_metrics(h: VarMassHistory, mu: float, isp: float) -> dict:
-    """The series.md metrics of one run, at its last sample against its first.
+    """The series' metrics of one run, at its last sample against its first.
 
     Returns
     -------

@@ -45,6 +45,12 @@ BASILISK_REFERENCE_FIGURES = {
         "N=16": {"cross_engine_attitude_max_rad": 1.24e-14},
         "N=32": {"cross_engine_attitude_max_rad": 3.72e-14},
     },
+    # Basilisk's series documentation, its BSM (its MuJoCo side is a scaffold): the 900 s burn
+    "scenarioCompareVariableMass": {
+        "angle_to_velocity_frame_rad": 0.7268,
+        "mass_final_kg": 2825.4733,
+        "semi_major_axis_rise_m": 243180.09,
+    },
     "scenarioCompareOrbitMultibody": {
         "compact": {
             "n_samples": 98,

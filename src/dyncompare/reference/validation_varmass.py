@@ -18,7 +18,7 @@ engine against. :func:`run_varmass` runs the scenario's case through
     our MuJoCo engine with uniform gravity against our BSM: the same ODE, round-off. That
     this pair agrees while ``mujoco_vs_bsm`` does not isolates the cause: per-body gravity.
 
-:func:`burn_rows` puts the series.md metrics (:func:`dyncompare.varmass_metrics.burn_metrics`)
+:func:`burn_rows` puts the series' metrics (:func:`dyncompare.varmass_metrics.burn_metrics`)
 of all four runs beside Basilisk's documented figures. SI units (m, m/s, kg, rad, rad/s, s).
 Propagating needs PyPI ``bsk==2.12.1``; the module imports without it.
 """
@@ -112,7 +112,7 @@ BURN_ANGLE_TOL_RAD = 1e-6
 BURN_REL_KEYS = ("mass_final_kg", "propellant_used_kg", "com_shift_z_m", "semi_major_axis_rise_m",
                  "speed_change_m_s", "pitch_rate_retention")
 
-#: Basilisk's figures of series.md (bsk 2.12.1, the defaults): metric -> (value, half a unit of
+#: Basilisk's documented figures (bsk 2.12.1, the defaults): metric -> (value, half a unit of
 #: its last digit). The scenario's BASILISK_FIGURES and the CoM shift and damper amplitudes.
 SERIES_FIGURES: dict[str, tuple[float, float]] = {
     **vm.BASILISK_FIGURES,
@@ -223,7 +223,7 @@ class VarMassResult:
         return self._cache["differences"]
 
     def burn(self) -> dict[str, dict[str, Any]]:
-        """The series.md metrics of each run (:func:`~dyncompare.varmass_metrics.burn_metrics`),
+        """The series' metrics of each run (:func:`~dyncompare.varmass_metrics.burn_metrics`),
         with ``com_shift_z_m`` and ``max_abs_rho_x_m`` / ``_y_m`` / ``_z_m`` split out."""
         if "burn" not in self._cache:
             isp = self.case.spacecraft.thruster.isp
@@ -335,7 +335,7 @@ def check_burn(result: VarMassResult) -> list[str]:
 
     Our BSM against Basilisk's live run: :data:`BURN_REL_KEYS` within :data:`BURN_REL_TOL`
     relative, the final angle to the velocity frame within :data:`BURN_ANGLE_TOL_RAD`. At the
-    defaults, Basilisk's live run also reproduces series.md (:data:`SERIES_FIGURES`, to the
+    defaults, Basilisk's live run also reproduces its documented figures (:data:`SERIES_FIGURES`, to the
     digits quoted).
     """
     b = result.burn()
@@ -348,7 +348,7 @@ def check_burn(result: VarMassResult) -> list[str]:
     if vm.at_defaults(result.params):
         for key, (want, tol) in SERIES_FIGURES.items():
             if not abs(bsk[key] - want) <= tol:
-                failures.append(f"burn {key}: Basilisk {bsk[key]!r} vs series.md {want!r} (+- {tol:g})")
+                failures.append(f"burn {key}: Basilisk {bsk[key]!r} vs its documented {want!r} (+- {tol:g})")
     return failures
 
 
@@ -370,10 +370,10 @@ def difference_rows(result: VarMassResult) -> tuple[list[str], list[list[Any]]]:
 
 
 def burn_rows(result: VarMassResult) -> tuple[list[str], list[list[Any]]]:
-    """``(header, rows)``: per series.md metric, Basilisk's documented figure (where the case is
-    the default and series.md gives one, else "-"), Basilisk's BSM run here, our BSM, our
+    """``(header, rows)``: per metric of the series, Basilisk's documented figure (where the case is
+    the default and the documentation gives one, else "-"), Basilisk's BSM run here, our BSM, our
     MuJoCo with per-body and with uniform gravity, and |our BSM - Basilisk| (relative)."""
-    header = ["metric", "series.md [Basilisk]", "Basilisk BSM", "our BSM", "our MuJoCo (per-body)",
+    header = ["metric", "[Basilisk] documented", "Basilisk BSM", "our BSM", "our MuJoCo (per-body)",
               "our MuJoCo (uniform)", "our BSM vs Basilisk (relative)"]
     b = result.burn()
     defaults = vm.at_defaults(result.params)

@@ -33,7 +33,7 @@ from .parameters import Param, at_defaults as _at_defaults, check_whole_multiple
 NAME = "scenarioCompareVariableMass"
 
 #: the circular orbit of the series (argument of latitude 85.3 deg as the true anomaly); every
-#: step recorded: the slosh maxima of series.md are over every step (1 s samples miss 3 % of them)
+#: step recorded: the slosh maxima Basilisk documents are over every step (1 s samples miss 3 % of them)
 _ORBIT = {"eccentricity": 0.0, "arg_periapsis_deg": 0.0, "true_anomaly_deg": 85.3}
 PARAMETERS: list[Param] = [
     dataclasses.replace(q, default=_ORBIT[q.name]) if q.name in _ORBIT else q
@@ -49,7 +49,7 @@ PARAMETERS: list[Param] = [
 #: case label -> runtime-table row
 TIMED = {"main": lambda p: f"Variable-mass burn ({p['duration_s']:g} s, dt={p['dt']:g} s)"}
 TIMING_HEADER = "Case"
-#: the rounding of series.md's Basilisk figures (value, half a unit of its last digit)
+#: Basilisk's documented figures of the burn, as rounded there (value, half a unit of its last digit)
 BASILISK_FIGURES = {
     "propellant_depleted_fraction": (0.116351, 5e-7),
     "wet_mass_change_fraction": (0.0581756, 5e-8),
@@ -115,7 +115,7 @@ def expected_final_mass(p: dict[str, Any], case: VarMassCase) -> float:
 
 
 def summarize(p: dict[str, Any], cases: dict, trajectories: dict) -> dict[str, Any]:
-    """The series.md metrics per engine, the cross-engine differences and the experiments."""
+    """The series' metrics per engine, the cross-engine differences and the experiments."""
     main, runs = cases["main"], trajectories["main"]
     isp = main.spacecraft.thruster.isp
     h = {e: runs[e].extras["history"] for e in ("bsm", "mujoco")}
@@ -177,7 +177,7 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
       histories are identical (the same depletion law, the same arithmetic);
     * with the same (uniform) gravity the engines' attitudes agree to
       :data:`SAME_MODEL_ATTITUDE_RAD`, so a larger per-body difference is the gravity model;
-    * at the defaults our BSM reproduces series.md's Basilisk figures to the digits they are
+    * at the defaults our BSM reproduces Basilisk's documented figures to the digits they are
       quoted to (:data:`BASILISK_FIGURES`; the 1e-9 agreement with a live Basilisk run is the
       validation tests').
     """
