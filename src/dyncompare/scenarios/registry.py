@@ -70,7 +70,7 @@ SCENARIOS: dict[str, ScenarioInfo] = {
         ScenarioInfo(
             "scenarioCompareVariableMass",
             "dyncompare.scenarios.compare_variable_mass",
-            "Variable mass: an orbit-raising burn with a depleting, sloshing tank",
+            "Variable-mass orbit raising, a depleting, sloshing tank",
         ),
     )
 }
