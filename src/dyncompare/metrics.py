@@ -61,3 +61,32 @@ def max_difference(a, b, quantity: str) -> float:
 def max_differences(a, b, quantities: Iterable[str], prefix: str = "cross_engine_") -> dict[str, float]:
     """``{f"{prefix}{quantity}_max_{unit}": max_difference}`` for each of ``quantities``, in order."""
     return {f"{prefix}{q}_max_{DIFFERENCES[q][0]}": max_difference(a, b, q) for q in quantities}
+
+
+def tolerance_failures(label: str, differences: dict, limits: dict, t_s: np.ndarray) -> list[str]:
+    """Every checked quantity that exceeds its tolerance at some sample, as text (empty: all pass).
+
+    ``differences``: pair -> quantity -> per-sample differences; ``limits``: pair -> quantity ->
+    tolerance (a number or one per sample); a quantity missing from ``differences`` is skipped.
+    Each line names the sample with the worst ratio, its time [s] and how many samples fail.
+    """
+    failures = []
+    for pair, by_quantity in limits.items():
+        for quantity, limit in by_quantity.items():
+            if quantity not in differences[pair]:
+                continue
+            values = differences[pair][quantity]
+            limit = np.broadcast_to(np.asarray(limit, dtype=float), values.shape)
+            bad = np.flatnonzero(~(values <= limit))
+            if bad.size:
+                k = int(bad[np.argmax(values[bad] / limit[bad])])
+                failures.append(f"{label}: {pair} {quantity} = {values[k]:.3e} > {limit[k]:.3e} at t = {t_s[k]:g} s "
+                                f"({bad.size} of {values.size} samples)")
+    return failures
+
+
+def tolerance_margins(differences: dict, limits: dict) -> dict[str, dict[str, float]]:
+    """``max over samples of difference / tolerance`` per checked quantity (< 1 passes)."""
+    return {pair: {q: float(np.max(differences[pair][q] / np.asarray(lim, dtype=float)))
+                   for q, lim in by_quantity.items() if q in differences[pair]}
+            for pair, by_quantity in limits.items()}

@@ -652,31 +652,13 @@ def check_tolerances(result: CaseResult) -> list[str]:
     wheel speeds <= :data:`MUJOCO_WHEEL_SPEED_TOL_RADPS`, hub attitude <=
     :func:`mujoco_attitude_floor`.
     """
-    d = result.differences(include_final=True)
-    t = result.t_s(include_final=True)
-    failures = []
-    for pair, limits in tolerances(result).items():
-        for quantity, limit in limits.items():
-            if quantity not in d[pair]:
-                continue
-            values = d[pair][quantity]
-            bad = np.flatnonzero(~(values <= limit))
-            if bad.size:
-                k = int(bad[np.argmax(values[bad] / limit[bad])])
-                failures.append(
-                    f"{result.label}: {pair} {quantity} = {values[k]:.3e} > {limit[k]:.3e} at t = {t[k]:g} s "
-                    f"({bad.size} of {values.size} samples)"
-                )
-    return failures
+    return metrics.tolerance_failures(result.label, result.differences(include_final=True), tolerances(result),
+                                      result.t_s(include_final=True))
 
 
 def tolerance_margins(result: CaseResult) -> dict[str, dict[str, float]]:
     """``max over samples of difference / tolerance`` per checked quantity (< 1 passes)."""
-    d = result.differences(include_final=True)
-    return {
-        pair: {q: float(np.max(d[pair][q] / lim)) for q, lim in limits.items() if q in d[pair]}
-        for pair, limits in tolerances(result).items()
-    }
+    return metrics.tolerance_margins(result.differences(include_final=True), tolerances(result))
 
 
 # --------------------------------------------------------------------------------------

@@ -303,27 +303,12 @@ def tolerances(result: VarMassResult) -> dict[str, dict[str, float]]:
 
 def check_tolerances(result: VarMassResult) -> list[str]:
     """Every quantity exceeding its tolerance at some sample, as text (empty: it passes)."""
-    d = result.differences()
-    t = result.history("bsm").t
-    failures = []
-    for pair, limits in tolerances(result).items():
-        for quantity, limit in limits.items():
-            if quantity not in d[pair]:
-                continue
-            values = d[pair][quantity]
-            bad = np.flatnonzero(~(values <= limit))
-            if bad.size:
-                k = int(bad[np.argmax(values[bad])])
-                failures.append(f"{SCENARIO}: {pair} {quantity} = {values[k]:.3e} > {limit:.3e} at t = {t[k]:g} s "
-                                f"({bad.size} of {values.size} samples)")
-    return failures
+    return metrics.tolerance_failures(SCENARIO, result.differences(), tolerances(result), result.history("bsm").t)
 
 
 def tolerance_margins(result: VarMassResult) -> dict[str, dict[str, float]]:
     """``max over samples of difference / tolerance`` per checked quantity (< 1 passes)."""
-    d = result.differences()
-    return {pair: {q: float(np.max(d[pair][q]) / lim) for q, lim in limits.items() if q in d[pair]}
-            for pair, limits in tolerances(result).items()}
+    return metrics.tolerance_margins(result.differences(), tolerances(result))
 
 
 def _rel(a: float, b: float) -> float:
