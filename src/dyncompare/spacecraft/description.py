@@ -12,16 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..checks import positive as _positive
 from ..checks import vec3 as _vec3
-
-
-def _positive(name: str, value: float, unit: str, allow_zero: bool = False) -> float:
-    v = float(value)
-    ok = math.isfinite(v) and (v >= 0 if allow_zero else v > 0)
-    if not ok:
-        rng = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{name} must be finite and {rng} [{unit}], got {value!r}")
-    return v
 
 
 def check_inertia(name: str, inertia) -> np.ndarray:

@@ -15,30 +15,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..checks import direction, positive, vec3
+
 #: standard gravity [m/s^2] (Basilisk's EARTH_GRAV), mass flow = F / (G0 Isp)
 G0 = 9.80665
 
 
-def _finite_vec(name: str, v, unit: bool = False) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be 3 finite numbers, got {v!r}")
-    if unit:
-        n = float(np.linalg.norm(a))
-        if not n > 0.0:
-            raise ValueError(f"{name} must be a non-zero direction, got {v!r}")
-        a = a / n
+def _frozen(a: np.ndarray) -> np.ndarray:
+    """``a`` made read-only (the dataclasses are frozen, their vectors too)."""
     a.setflags(write=False)
     return a
-
-
-def _positive(name: str, x, allow_zero: bool = False) -> float:
-    x = float(x)
-    ok = math.isfinite(x) and (x >= 0.0 if allow_zero else x > 0.0)
-    if not ok:
-        rng = "[0, inf)" if allow_zero else "(0, inf)"
-        raise ValueError(f"{name} must be finite and in {rng}, got {x!r}")
-    return x
 
 
 @dataclass(frozen=True)
@@ -64,10 +50,10 @@ class FuelTank:
     capacity: float | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "radius", _positive("radius", self.radius))
-        object.__setattr__(self, "r_TB_B", _finite_vec("r_TB_B", self.r_TB_B))
-        object.__setattr__(self, "propellant_mass", _positive("propellant_mass", self.propellant_mass))
-        cap = self.propellant_mass if self.capacity is None else _positive("capacity", self.capacity)
+        object.__setattr__(self, "radius", positive("radius", self.radius, "m"))
+        object.__setattr__(self, "r_TB_B", _frozen(vec3("r_TB_B", self.r_TB_B)))
+        object.__setattr__(self, "propellant_mass", positive("propellant_mass", self.propellant_mass, "kg"))
+        cap = self.propellant_mass if self.capacity is None else positive("capacity", self.capacity, "kg")
         if self.propellant_mass > cap:
             raise ValueError(f"capacity: the tank holds {cap!r} kg, less than its propellant_mass "
                              f"{self.propellant_mass!r} kg; accepted: capacity >= propellant_mass")
@@ -101,11 +87,11 @@ class SphericalPendulum:
     theta_dot0: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "mass", _positive("mass", self.mass))
-        object.__setattr__(self, "length", _positive("length", self.length))
-        object.__setattr__(self, "damping", _positive("damping", self.damping, allow_zero=True))
+        object.__setattr__(self, "mass", positive("mass", self.mass, "kg"))
+        object.__setattr__(self, "length", positive("length", self.length, "m"))
+        object.__setattr__(self, "damping", positive("damping", self.damping, "N s/m", allow_zero=True))
         for n in ("p01", "p02", "p03"):
-            object.__setattr__(self, n, _finite_vec(n, getattr(self, n), unit=True))
+            object.__setattr__(self, n, _frozen(direction(n, getattr(self, n))))
         P = np.column_stack([self.p01, self.p02, self.p03])
         if not np.allclose(P.T @ P, np.eye(3), atol=1e-12) or np.linalg.det(P) < 0.0:
             raise ValueError(f"p01, p02, p03 must be an orthonormal right-handed triad, got {P.T.tolist()!r}")
@@ -143,10 +129,10 @@ class SpringMassDamper:
     rho_dot0: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "mass", _positive("mass", self.mass))
-        object.__setattr__(self, "axis", _finite_vec("axis", self.axis, unit=True))
-        object.__setattr__(self, "k", _positive("k", self.k, allow_zero=True))
-        object.__setattr__(self, "c", _positive("c", self.c, allow_zero=True))
+        object.__setattr__(self, "mass", positive("mass", self.mass, "kg"))
+        object.__setattr__(self, "axis", _frozen(direction("axis", self.axis)))
+        object.__setattr__(self, "k", positive("k", self.k, "N/m", allow_zero=True))
+        object.__setattr__(self, "c", positive("c", self.c, "N s/m", allow_zero=True))
         for n in ("rho0", "rho_dot0"):
             x = float(getattr(self, n))
             if not math.isfinite(x):
@@ -176,10 +162,10 @@ class Thruster:
     direction_B: np.ndarray
 
     def __post_init__(self):
-        object.__setattr__(self, "force", _positive("force", self.force, allow_zero=True))
-        object.__setattr__(self, "isp", _positive("isp", self.isp))
-        object.__setattr__(self, "r_ThB_B", _finite_vec("r_ThB_B", self.r_ThB_B))
-        object.__setattr__(self, "direction_B", _finite_vec("direction_B", self.direction_B, unit=True))
+        object.__setattr__(self, "force", positive("force", self.force, "N", allow_zero=True))
+        object.__setattr__(self, "isp", positive("isp", self.isp, "s"))
+        object.__setattr__(self, "r_ThB_B", _frozen(vec3("r_ThB_B", self.r_ThB_B)))
+        object.__setattr__(self, "direction_B", _frozen(direction("direction_B", self.direction_B)))
 
     @property
     def mass_flow(self) -> float:
@@ -219,13 +205,13 @@ class VarMassSpacecraft:
     leak_rate: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "dry_mass", _positive("dry_mass", self.dry_mass))
-        I = _finite_vec("dry_inertia_B", self.dry_inertia_B)
+        object.__setattr__(self, "dry_mass", positive("dry_mass", self.dry_mass, "kg"))
+        I = _frozen(vec3("dry_inertia_B", self.dry_inertia_B))
         if np.any(I <= 0.0) or I[0] + I[1] < I[2] or I[1] + I[2] < I[0] or I[0] + I[2] < I[1]:
             raise ValueError(f"dry_inertia_B must be positive and satisfy the triangle inequality, got {I.tolist()!r}")
         object.__setattr__(self, "dry_inertia_B", I)
         object.__setattr__(self, "smds", tuple(self.smds))
-        object.__setattr__(self, "leak_rate", _positive("leak_rate", self.leak_rate, allow_zero=True))
+        object.__setattr__(self, "leak_rate", positive("leak_rate", self.leak_rate, "kg/s", allow_zero=True))
         needs_tank = self.thruster is not None or self.pendulum is not None or self.smds or self.leak_rate > 0.0
         if self.tank is None and needs_tank:
             raise ValueError("tank: an engine, a leak or a slosh mass needs a tank, got tank=None")
