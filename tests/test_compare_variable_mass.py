@@ -153,15 +153,9 @@ def test_defaults_reproduce_basilisk_figures():
 
 
 def test_documented_figures_are_the_scenarios():
-    """The book's findings table reads Basilisk's documented figures as a literal
-    (dyncompare.reference.basilisk_scenarios, parsed without import); they are the scenario's."""
-    import ast  # noqa: PLC0415
+    """The book's findings table reads Basilisk's documented figures
+    (dyncompare.reference.documented, plain data); they are the scenario's."""
+    from dyncompare.reference.documented import BASILISK_REFERENCE_FIGURES as figures  # noqa: PLC0415
 
-    from dyncompare.paths import PACKAGE_DIR  # noqa: PLC0415
-
-    tree = ast.parse((PACKAGE_DIR / "reference" / "basilisk_scenarios.py").read_text())
-    figures = next(ast.literal_eval(n.value) for n in tree.body if isinstance(n, ast.AnnAssign | ast.Assign)
-                   and any(getattr(t, "id", None) == "BASILISK_REFERENCE_FIGURES"
-                           for t in ([n.target] if isinstance(n, ast.AnnAssign) else n.targets)))
     for key, value in figures["scenarioCompareVariableMass"].items():
         assert value == vm.BASILISK_FIGURES[key][0], key

@@ -18,6 +18,8 @@ import pytest
 from dyncompare.attitude import mrp_to_dcm
 from dyncompare.runner import build_engine, run_case
 from dyncompare.scenarios import compare_flex_panels as fx
+from dyncompare.scenarios.spacecraft_models import chain_dof, chain_natural_period, chain_spacecraft, chain_step
+from dyncompare.timing import fit_affine_over_sizes
 from dyncompare.scenarios import compare_orbit_multibody as mb
 from dyncompare.scenarios import compare_rw_panels as rw
 from dyncompare.scenarios.common import CheckFailed
@@ -100,9 +102,9 @@ def test_step_rule_and_window():
     """dt(N) = min(0.01, T_n/200): 0.01 s at N = 1, T_n(32)/200 = 9.505731e-5 s (series.md)
     rounded to Basilisk's 95057 ns; each run takes the first step count reaching 8 s."""
     p = fx.validate_parameters()
-    assert fx.step(p, 1) == 0.01
-    assert fx.step(p, 32) == pytest.approx(9.505731e-5, rel=1e-7)
-    assert fx.natural_period(p, 32) == pytest.approx(200 * 9.505731e-5, rel=1e-7)
+    assert chain_step(p, 1) == 0.01
+    assert chain_step(p, 32) == pytest.approx(9.505731e-5, rel=1e-7)
+    assert chain_natural_period(p, 32) == pytest.approx(200 * 9.505731e-5, rel=1e-7)
     cs = fx.cases(p)
     assert list(cs) == [f"N={n}" for n in fx.DEFAULT_N] and set(fx.TIMED) == set(cs)
     for n in fx.DEFAULT_N:
@@ -111,7 +113,7 @@ def test_step_rule_and_window():
         assert g.n_steps * g.h >= 8.0 > (g.n_steps - 1) * g.h
     assert cs["N=32"].grid.h == 95057 * 1e-9 and cs["N=32"].grid.n_steps == 84161
     assert cs["N=1"].grid.n_steps == 800
-    assert [fx.dof(n) for n in (1, 32)] == [10, 134]
+    assert [chain_dof(n) for n in (1, 32)] == [10, 134]
 
 
 def test_chain_geometry_toward_minus_x_and_outboard():
@@ -119,7 +121,7 @@ def test_chain_geometry_toward_minus_x_and_outboard():
     segment mass 60/N, half-length 1.5/N; the root joint starts at 8 deg, the others at 0."""
     p = fx.validate_parameters()
     for layout, signs in (("toward_minus_x", (-1, -1)), ("outboard", (1, -1))):
-        sc = fx.spacecraft({**p, "panel_layout": layout}, 4)
+        sc = chain_spacecraft({**p, "panel_layout": layout}, 4)
         for ch, sign, x in zip(sc.chains, signs, (0.8, -0.8)):
             assert ch.r_HB_B.tolist() == [x, 0.0, 0.0]
             assert ch.mass == 15.0 and ch.d == 0.375
@@ -185,9 +187,9 @@ def test_timing_goes_to_the_json_rows_and_the_runtime_csv(tmp_path):
 
 
 def test_affine_fit_recovers_a_line():
-    f = fx.fit_affine([1, 2, 4, 8], [3e-6 + 0.5e-6 * n for n in (1, 2, 4, 8)])
+    f = fit_affine_over_sizes([1, 2, 4, 8], [3e-6 + 0.5e-6 * n for n in (1, 2, 4, 8)], "per_segment_s")
     assert f["fixed_s"] == pytest.approx(3e-6) and f["per_segment_s"] == pytest.approx(0.5e-6) and f["r2"] == 1.0
-    assert fx.fit_affine([4], [1e-5]) is None
+    assert fit_affine_over_sizes([4], [1e-5], "per_segment_s") is None
 
 
 def test_bench_times_one_case_on_timing_steps():

@@ -18,7 +18,8 @@ import pytest
 from dyncompare.scenarios import compare_orbit_multibody as mb, compare_torque as tq
 from dyncompare.scenarios import compare_torque_experiments as tqx
 from dyncompare.scenarios.common import CheckFailed
-from dyncompare.scenarios.floors import MAX_DRAWS, ULP_DIRECTIONS, ensemble_stats, spread_factor, step_ulps, ulp_ensemble
+from dyncompare.scenarios.floors import MAX_DRAWS, ULP_DIRECTIONS, dt_exponent, ensemble_stats, log_median_standard_error
+from dyncompare.scenarios.floors import spread_factor, step_ulps, ulp_ensemble
 from dyncompare.runner import run_case
 
 
@@ -75,7 +76,7 @@ def test_floor_check_accepts_round_off_and_rejects_truncation():
     with pytest.raises(CheckFailed, match="median ratio"):
         tq.check_floor_ensemble(_synthetic(lambda k: float(k) ** 2))  # growing with refinement
     tight = _synthetic(lambda k: 1.0, spread=0.01)
-    assert tq.log_median_standard_error(tight["mujoco_motion_floor_ensemble_by_dt"]["0.1"]) < 0.01
+    assert log_median_standard_error(tight["mujoco_motion_floor_ensemble_by_dt"]["0.1"]) < 0.01
     bad = _synthetic(lambda k: 1.0)
     bad["mujoco_com_relative_motion_attitude_max_rad"] = 1e-7
     with pytest.raises(CheckFailed, match="com_relative"):
@@ -83,10 +84,10 @@ def test_floor_check_accepts_round_off_and_rejects_truncation():
 
 
 def test_dt_exponent_and_standard_error():
-    assert tq.dt_exponent(_synthetic(lambda k: k**-0.5)["mujoco_motion_floor_ensemble_by_dt"]) == pytest.approx(0.5)
-    assert tq.dt_exponent(_synthetic(lambda k: k**-4.0)["mujoco_motion_floor_ensemble_by_dt"]) == pytest.approx(4.0)
+    assert dt_exponent(_synthetic(lambda k: k**-0.5)["mujoco_motion_floor_ensemble_by_dt"]) == pytest.approx(0.5)
+    assert dt_exponent(_synthetic(lambda k: k**-4.0)["mujoco_motion_floor_ensemble_by_dt"]) == pytest.approx(4.0)
     s = ensemble_stats(10.0 ** np.array([-6.0, -5.0] * 8))  # log10 std 0.5164 (ddof 1), n 16
-    assert tq.log_median_standard_error(s) == pytest.approx(1.2533 * np.std([-6.0, -5.0] * 8, ddof=1) / 4.0)
+    assert log_median_standard_error(s) == pytest.approx(1.2533 * np.std([-6.0, -5.0] * 8, ddof=1) / 4.0)
 
 
 def test_torque_ensemble_is_reproducible(monkeypatch):

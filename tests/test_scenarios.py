@@ -8,6 +8,7 @@ import math
 import pytest
 
 from dyncompare.case import Case
+from dyncompare.gravity_torque import case_rate_estimate
 from dyncompare.scenarios import SCENARIOS
 from dyncompare.scenarios.registry import notebooks
 from dyncompare.scenarios import compare_orbit as orbit
@@ -141,6 +142,6 @@ def test_multibody_seed_api(default_params, orbit_rv):
     np.testing.assert_allclose(panel_root_dcm(0.8), np.diag([-1.0, -1.0, 1.0]))
     np.testing.assert_allclose(panel_root_dcm(-0.8), np.eye(3))
     assert multibody_model(extended.spacecraft).nbody == 7  # world, hub, 3 wheels, 2 panels
-    gg = mb.gravity_gradient_rate_estimate(extended, orbit_elements(default_params).a)
+    gg = case_rate_estimate(extended, orbit_elements(default_params).a)
     assert 1e-6 < gg < 3e-6  # 3 n^2 dI / I_mean with dI ~ 2 m_p (x_h + d)^2
     assert mb.horizon(default_params) == pytest.approx(5828.5, abs=1e-9)

@@ -10,12 +10,13 @@ import numpy as np
 import pytest
 
 from dyncompare import metrics
-from dyncompare.attitude.momentum import inertial_angular_momentum
+from dyncompare.attitude.momentum import analytic_momentum, inertial_angular_momentum
 from dyncompare.case import Case
 from dyncompare.runner import plan, run_case
 from dyncompare.scenarios import SCENARIOS
 from dyncompare.scenarios import compare_rw_panels as rw
 from dyncompare.scenarios import compare_torque as tq
+from dyncompare.scenarios.spacecraft_models import wheel_mass_fraction
 
 NAN = float("nan")
 EPS = np.finfo(float).eps
@@ -182,7 +183,7 @@ def test_analytic_momentum_quadrature_against_closed_form():
     w, L, dt = 0.4, 0.3, 0.1
     t = np.arange(0.0, 60.0 + dt / 2, dt)
     sigma = np.column_stack([np.zeros_like(t), np.zeros_like(t), np.tan(w * t / 4)])  # MRP of a rotation wt about z
-    H = tq.analytic_momentum(t, sigma, np.zeros(3), [L, 0.0, 0.0])
+    H = analytic_momentum(t, sigma, np.zeros(3), [L, 0.0, 0.0])
     exact = L / w * np.column_stack([np.sin(w * t), 1.0 - np.cos(w * t), np.zeros_like(t)])
     np.testing.assert_allclose(H, exact, rtol=0.0, atol=1e-7)  # fourth order: 5.9e-8 here
     # and it is fourth order: halving the spacing divides the error by ~16
@@ -191,7 +192,7 @@ def test_analytic_momentum_quadrature_against_closed_form():
         tt = np.arange(0.0, 60.0 + h / 2, h)
         exact_end = L / w * np.array([np.sin(w * tt[-1]), 1.0 - np.cos(w * tt[-1]), 0.0])
         sig = np.column_stack([np.zeros_like(tt), np.zeros_like(tt), np.tan(w * tt / 4)])
-        errors.append(np.abs(tq.analytic_momentum(tt, sig, np.zeros(3), [L, 0.0, 0.0])[-1] - exact_end).max())
+        errors.append(np.abs(analytic_momentum(tt, sig, np.zeros(3), [L, 0.0, 0.0])[-1] - exact_end).max())
     assert 12.0 < errors[0] / errors[1] < 20.0, errors
 
 
@@ -272,7 +273,7 @@ def test_rwpanels_is_free_floating():
     assert len(b.spacecraft.wheels) == 3 and len(b.spacecraft.panels) == 2
     m = plan(case, "mujoco").engine
     assert m.layout.mu == 0.0 and not m.case.initial.r_CN_N.any() and not m.case.initial.v_CN_N.any()
-    assert rw.wheel_mass_fraction(case.spacecraft) == pytest.approx(3e-6 / 700.000003)
+    assert wheel_mass_fraction(case.spacecraft) == pytest.approx(3e-6 / 700.000003)
 
 
 def test_rwpanels_engines_agree_to_round_off(rw_short):

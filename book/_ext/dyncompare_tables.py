@@ -8,7 +8,6 @@ missing source is a cell saying so (:data:`NOT_RUN`), never an empty one.
 
 from __future__ import annotations
 
-import ast
 import csv
 import json
 import math
@@ -215,17 +214,11 @@ def overview_rows(results_dir: Path, scenarios) -> list[dict]:
 
 def documented_figures() -> dict:
     """The [Basilisk] figures of the scenario contract, as the library records them
-    (``dyncompare.reference.basilisk_scenarios.BASILISK_REFERENCE_FIGURES``), read from
-    its source without importing it (the import would load Basilisk into the build)."""
-    from dyncompare.paths import PACKAGE_DIR
+    (``dyncompare.reference.documented.BASILISK_REFERENCE_FIGURES``: plain data, importing
+    it loads no Basilisk module into the build)."""
+    from dyncompare.reference.documented import BASILISK_REFERENCE_FIGURES
 
-    source = PACKAGE_DIR / "reference" / "basilisk_scenarios.py"
-    tree = ast.parse(source.read_text(), filename=str(source))
-    for node in tree.body:
-        targets = [node.target] if isinstance(node, ast.AnnAssign) else getattr(node, "targets", [])
-        if any(isinstance(t, ast.Name) and t.id == "BASILISK_REFERENCE_FIGURES" for t in targets):
-            return ast.literal_eval(node.value)
-    raise LookupError(f"BASILISK_REFERENCE_FIGURES not found in {source}")
+    return BASILISK_REFERENCE_FIGURES
 
 
 def validation_cases(results_dir: Path) -> tuple[list[dict] | None, str]:

@@ -36,6 +36,12 @@ def rate_estimate(sc, theta, mu: float, a: float) -> float:
     return float(3.0 * (mu / a**3) * (ev[-1] - ev[0]) / (np.trace(sc.system_inertia_about_com(theta)) / 3.0))
 
 
+def case_rate_estimate(case, a: float) -> float:
+    """:func:`rate_estimate` [rad/s^2] of a case's spacecraft at t = 0 (its initial hinge
+    angles, its ``mu``) on an orbit of semi-major axis ``a`` [m]."""
+    return rate_estimate(case.spacecraft, case.initial.hinge_theta, case.mu, a)
+
+
 def torque_history(sc, mu: float, traj) -> tuple[np.ndarray, np.ndarray]:
     """``(bodies_N, own_N)`` [N m], shape (n_samples, 3), N axes, along ``traj`` (a
     :class:`~dyncompare.engines.Trajectory` of ``sc``): the ``bodies`` torque ``sum (r_i - c) x

@@ -76,6 +76,12 @@ def fit_affine(n, cost, per: str = "per_panel_s") -> dict[str, float]:
     return {"fixed_s": float(a), per: float(b), "r2": r2}
 
 
+def fit_affine_over_sizes(n, cost, per: str) -> dict[str, float] | None:
+    """:func:`fit_affine` of ``cost`` over the sizes ``n``; None with fewer than two distinct
+    sizes (no line through a single size)."""
+    return fit_affine(n, cost, per=per) if len(set(n)) >= 2 else None
+
+
 def cpu_model() -> str:
     """CPU model name from /proc/cpuinfo (or platform.processor())."""
     try:

@@ -75,3 +75,10 @@ def momentum_error(traj, inertia: np.ndarray, torque_B) -> np.ndarray:
     H = inertial_angular_momentum(traj.sigma_BN, traj.omega_BN_B, inertia)
     H_ref = analytic_momentum(traj.t_s, traj.sigma_BN, H[0], torque_B)
     return np.linalg.norm(H - H_ref, axis=1) / np.linalg.norm(H_ref, axis=1)
+
+
+def sampled_momentum_errors(runs: dict, inertia: np.ndarray, torque_B, every: int) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """``{engine: (t_s, momentum_error)}`` of runs recorded at every step (the quadrature of
+    :func:`analytic_momentum` then far below the engines' own error), kept at every
+    ``every``-th sample (the sampling grid)."""
+    return {e: (traj.t_s[::every], momentum_error(traj, inertia, torque_B)[::every]) for e, traj in runs.items()}

@@ -91,6 +91,15 @@ class VarMassCase(Case):
         return {"bsm": 12 + n_mass + 4 * n_pend + 2 * n_s,
                 "mujoco": 13 + 4 * n_pend + 2 * n_s + n_mass + frame}
 
+    @property
+    def expected_final_mass(self) -> float:
+        """The mass budget: initial mass minus the integral of the flow over the horizon [kg]
+        (while propellant remains); with ``first_stage_zero_flow`` the first RK4 stage of the
+        first step (weight dt / 6) has no thruster flow."""
+        sc = self.spacecraft
+        missing = sc.thruster.mass_flow * self.grid.h / 6.0 if self.first_stage_zero_flow and sc.use_thruster else 0.0
+        return sc.wet_mass - sc.mass_flow * self.grid.tf + missing
+
     def describe(self) -> str:
         """One line: masses, thruster, grid."""
         sc = self.spacecraft

@@ -752,7 +752,7 @@ def random_parameter_set(rng: np.random.Generator) -> dict[str, dict[str, Any]]:
 def reference_figure(result: CaseResult, key: str) -> float | None:
     """The figure Basilisk's documentation states for ``key`` (``cross_engine_*`` names), if
     the case is a scenario default at its default horizon; else None."""
-    from .basilisk_scenarios import BASILISK_REFERENCE_FIGURES
+    from .documented import BASILISK_REFERENCE_FIGURES
 
     defaults = _module(result.scenario).validate_parameters()
     if result.overrides or result.params != defaults:

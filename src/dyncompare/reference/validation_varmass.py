@@ -39,6 +39,7 @@ from ..engines import Trajectory
 from ..runner import plan
 from ..scenarios import compare_variable_mass as vm
 from ..varmass_metrics import VarMassHistory, burn_metrics
+from .documented import VARIABLE_MASS_COMPONENT_FIGURES, VARIABLE_MASS_FIGURES
 
 __all__ = [
     "BURN_ANGLE_TOL_RAD",
@@ -113,13 +114,8 @@ BURN_REL_KEYS = ("mass_final_kg", "propellant_used_kg", "com_shift_z_m", "semi_m
                  "speed_change_m_s", "pitch_rate_retention")
 
 #: Basilisk's documented figures (bsk 2.12.1, the defaults): metric -> (value, half a unit of
-#: its last digit). The scenario's BASILISK_FIGURES and the CoM shift and damper amplitudes.
-SERIES_FIGURES: dict[str, tuple[float, float]] = {
-    **vm.BASILISK_FIGURES,
-    "com_shift_z_m": (0.02856, 5e-6),
-    "max_abs_rho_x_m": (0.0279, 5e-5),
-    "max_abs_rho_y_m": (0.0269, 5e-5),
-}
+#: its last digit). The burn metrics' and the CoM shift and damper amplitudes (:mod:`.documented`).
+SERIES_FIGURES: dict[str, tuple[float, float]] = {**VARIABLE_MASS_FIGURES, **VARIABLE_MASS_COMPONENT_FIGURES}
 
 #: the rows of burn_rows: (metric key, what it is)
 BURN_METRICS = (

@@ -21,7 +21,7 @@ from ..orbits import MU_EARTH, ClassicalElements, KeplerOrbit, elements_to_rv
 from ..paths import resolve_results_dir
 from ..plotting import show_figures
 from ..runner import plan, run_case
-from ..timing import runtime_csv, time_interleaved
+from ..timing import fit_affine_over_sizes, runtime_csv, time_interleaved
 
 DEFAULT_ORBIT = ClassicalElements.from_degrees(7000.0e3, 0.01, 33.3, 48.2, 347.8, 85.3)
 
@@ -96,6 +96,32 @@ def require_true(name: str, condition: bool, detail: str = "") -> None:
         raise CheckFailed(f"{name}: failed{': ' + detail if detail else ''}")
 
 
+def sample_count(tf: float, record_dt: float) -> int:
+    """Samples of a run over ``tf`` [s] recorded every ``record_dt`` [s], t = 0 included."""
+    return int(round(tf / record_dt)) + 1
+
+
+def require_sample_count(n_samples: int, expected: int) -> None:
+    """The ``"sample count"`` check: a run has the samples of its grid."""
+    require_true("sample count", n_samples == expected, f"{n_samples} samples, expected {expected}")
+
+
+def require_every_step(label: str, row: dict[str, Any], horizon_s: float) -> None:
+    """A run recorded every step (``row``: its ``n_samples``, ``n_steps``, ``tf_s``) and
+    reached ``horizon_s`` [s]; checks named ``"<label>: ..."``."""
+    require_true(f"{label}: every step recorded", row["n_samples"] == row["n_steps"] + 1,
+                 f"{row['n_samples']} samples for {row['n_steps']} steps")
+    require_true(f"{label}: the run covers the window", row["tf_s"] >= horizon_s * (1 - 1e-12),
+                 f"ends at {row['tf_s']!r} s, window {horizon_s!r} s")
+
+
+def require_positive_costs(label: str, row: dict[str, Any]) -> None:
+    """Each engine's ``<engine>_s_per_step`` of ``row`` (:func:`attach_step_costs`), when timed, is > 0."""
+    if "bsm_s_per_step" in row:
+        for e in ("bsm", "mujoco"):
+            require(f"{label}: {e} cost per step [s]", row[f"{e}_s_per_step"], np.inf, above=0.0)
+
+
 @dataclass
 class ScenarioResult:
     """What a scenario run produced.
@@ -151,6 +177,12 @@ def final_state_block(traj: Trajectory, attitude: bool) -> dict[str, Any]:
     return block
 
 
+def final_states(runs: dict[str, Trajectory], attitude: bool = True) -> dict[str, Any]:
+    """``{"bsm": block, "mujoco": block}``: the ``final_state`` entry of a summary
+    (:func:`final_state_block` of each engine's run in ``runs``)."""
+    return {e: final_state_block(runs[e], attitude) for e in ("bsm", "mujoco")}
+
+
 def summary_header(scenario: str, params: dict[str, Any]) -> dict[str, Any]:
     """First keys of every JSON summary: scenario, parameters as run, provenance."""
     shown = {k: (str(v) if k == "results_dir" else v) for k, v in params.items()}
@@ -195,6 +227,25 @@ def bench_case(name: str, regime: str | None, case: Case, trials: int) -> dict[s
     med = time_interleaved({e: r.execute for e, r in runs.items()}, trials)
     return {"scenario": name, "regime": regime, "steps": case.grid.n_steps, "trials": trials,
             "bsm_s": med["bsm"], "mujoco_s": med["mujoco"]}
+
+
+def fixed_rows(rows: dict[str, str]) -> dict[str, Any]:
+    """``TIMED`` of a scenario whose runtime-table rows do not depend on the parameters:
+    case label -> (parameters -> ``rows[label]``)."""
+    return {label: (lambda row: lambda p: row)(row) for label, row in rows.items()}
+
+
+def attach_step_costs(rows: list[dict[str, Any]], timing: list[tuple[str, dict]], size_key: str,
+                      per: str) -> dict[str, dict[str, float] | None]:
+    """Each summary row (one per timed case, in the order of ``timing``, the runtime rows of
+    :func:`run`) gains ``bsm_s_per_step`` and ``mujoco_s_per_step`` [s]; returns per engine the
+    affine fit of that cost over the rows' ``size_key`` (:func:`dyncompare.timing.fit_affine_over_sizes`,
+    slope ``per``; None with fewer than two sizes)."""
+    for r, (_, t) in zip(rows, timing):
+        r["bsm_s_per_step"] = t["bsm_s"] / t["steps"]
+        r["mujoco_s_per_step"] = t["mujoco_s"] / t["steps"]
+    n = [r[size_key] for r in rows]
+    return {e: fit_affine_over_sizes(n, [r[f"{e}_s_per_step"] for r in rows], per) for e in ("bsm", "mujoco")}
 
 
 def timed_cases(module, p: dict[str, Any], cases: dict[str, Case]) -> list[tuple[str, str, Case]]:

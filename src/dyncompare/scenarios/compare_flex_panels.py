@@ -23,29 +23,22 @@ from N = 4 on it is round-off (the notebook shows the numbers). Basilisk's three
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
-from .. import metrics, timing as runtime
+from .. import metrics
 from ..case import Case, InitialState, TimeGrid
-from ..spacecraft.description import check_inertia
 from . import common
-from .common import require, require_true
-from .parameters import Param, common_parameters, validate, whole_counts
-from .spacecraft_models import CHAIN_ARRAY_PARAMETERS, CHAIN_NAMES, array_chains as chains  # noqa: F401
-from .spacecraft_models import chain_natural_period as natural_period, chain_spacecraft as spacecraft
-from .spacecraft_models import panel_layout_parameter
+from .common import require
+from .parameters import FREE_FLOATING, Param, common_parameters, validator, whole_counts
+from .spacecraft_models import CHAIN_ARRAY_PARAMETERS, chain_dof, chain_spacecraft, chain_step, check_chain_parameters
+from .spacecraft_models import panel_layout_parameter, rigid_array_swing
 
 NAME = "scenarioCompareFlexPanels"
 DEFAULT_N = (1, 2, 4, 8, 16, 32)
 #: our BSM against our MuJoCo, hub attitude over the window, every N [rad]
 ATTITUDE_BOUND_RAD = 1e-12
-#: steps per natural period of one segment in the step rule dt(N) = min(dt, T_n / PERIOD_STEPS)
-PERIOD_STEPS = 200
-#: smallest step the rule may give [s] (Basilisk's task period is whole nanoseconds)
-MIN_STEP_S = 1e-9
 
 
 def case_label(n: int) -> str:
@@ -55,7 +48,7 @@ def case_label(n: int) -> str:
 
 #: case label -> runtime-table row, for the default ``n_segments_list`` (:func:`timed` gives
 #: the rows of any list)
-TIMED = {case_label(n): (lambda n: lambda p: str(n))(n) for n in DEFAULT_N}
+TIMED = common.fixed_rows({case_label(n): str(n) for n in DEFAULT_N})
 TIMING_HEADER = "Segments per array"
 
 PARAMETERS: list[Param] = (
@@ -69,41 +62,20 @@ PARAMETERS: list[Param] = (
 )
 
 
-def validate_parameters(**params: Any) -> dict[str, Any]:
-    """Defaults filled in and every value checked (``ValueError`` naming the parameter).
-
-    ``mu`` and the orbit elements are accepted (common to every notebook) but unused: the
-    spacecraft floats free at the origin.
-    """
-    p = validate(PARAMETERS, dict(params), _check)
-    p["n_segments_list"] = whole_counts("n_segments_list", p["n_segments_list"])
-    return p
-
-
 def _check(p: dict[str, Any]) -> None:
-    check_inertia("hub_inertia", p["hub_inertia"])
-    for n in whole_counts("n_segments_list", p["n_segments_list"]):
-        dt = step(p, n)
-        if not dt >= MIN_STEP_S:
-            culprit = "dt" if p["dt"] < MIN_STEP_S else "panel_k"
-            raise ValueError(
-                f"parameter {culprit!r} = {p[culprit]!r} is invalid: the step rule dt(N) = min(dt, T_n/200) gives "
-                f"{dt:.3g} s at N = {n} (array_mass {p['array_mass']!r} kg, array_length {p['array_length']!r} m, "
-                f"panel_k {p['panel_k']!r} N m/rad); expected at least {MIN_STEP_S:g} s"
-            )
+    p["n_segments_list"] = whole_counts("n_segments_list", p["n_segments_list"])
+    check_chain_parameters(p, p["n_segments_list"])
 
 
-def step(p: dict[str, Any], n: int) -> float:
-    """The step rule ``dt(N) = min(dt, T_n / 200)`` [s] (before Basilisk's nanosecond rounding)."""
-    return min(p["dt"], natural_period(p, n) / PERIOD_STEPS)
+validate_parameters = validator(PARAMETERS, _check, FREE_FLOATING)
 
 
 def case(p: dict[str, Any], n: int, engines=("bsm", "mujoco")) -> Case:
     """The accuracy case with ``n`` segments per array: the window at ``dt(N)``, every step
     recorded, the system CoM at rest at the origin, attitude identity, ``omega0_B``."""
-    grid = TimeGrid.covering(step(p, n), p["window_s"], horizon_name="window_s")
+    grid = TimeGrid.covering(chain_step(p, n), p["window_s"], horizon_name="window_s")
     init = InitialState(np.zeros(3), np.zeros(3), omega_BN_B=p["omega0_B"])
-    return Case(spacecraft(p, n), init, grid, engines=engines, name=f"{n} segments per array")
+    return Case(chain_spacecraft(p, n), init, grid, engines=engines, name=f"{n} segments per array")
 
 
 def cases(p: dict[str, Any]) -> dict[str, Case]:
@@ -122,22 +94,10 @@ def timed_case(p: dict[str, Any], label: str) -> Case:
     return case(p, int(label.split("=", 1)[1])).with_grid(n_steps=p["timing_steps"], record_every=0)
 
 
-def dof(n: int) -> int:
-    """The DOF axis of Basilisk's script, ``6 + 4 N`` (its definition; the mechanical
-    degrees of freedom are 6 + 2 N: the hub and one joint per segment of two arrays)."""
-    return 6 + 4 * n
-
-
-def fit_affine(n, cost) -> dict[str, float] | None:
-    """:func:`dyncompare.timing.fit_affine` per segment (``per_segment_s``); None with fewer
-    than two segment counts."""
-    return runtime.fit_affine(n, cost, per="per_segment_s") if len(set(n)) >= 2 else None
-
-
 def row(n: int, c: Case, bsm, mj) -> dict[str, Any]:
     """One row of the summary: the case's grid and the cross-engine maxima over the window."""
     return {
-        "n_segments": n, "dof": dof(n), "dt_s": c.grid.h, "natural_period_s": c.spacecraft.chains[0].natural_period(),
+        "n_segments": n, "dof": chain_dof(n), "dt_s": c.grid.h, "natural_period_s": c.spacecraft.chains[0].natural_period(),
         "n_steps": c.grid.n_steps, "tf_s": float(bsm.t_s[-1]), "n_samples": bsm.n_samples,
         **metrics.max_differences(bsm, mj, ("attitude", "rate", "joint_theta", "position")),
         "root_theta_range_rad": float(np.ptp(bsm.extras["chain_theta"][:, 0])),
@@ -158,12 +118,8 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict,
         "rows": rows,
     }
     if timing is not None:
-        for r, (_, t) in zip(rows, timing):
-            r["bsm_s_per_step"] = t["bsm_s"] / t["steps"]
-            r["mujoco_s_per_step"] = t["mujoco_s"] / t["steps"]
-        n = [r["n_segments"] for r in rows]
         out["timing_steps"] = p["timing_steps"]
-        out["fit_affine"] = {e: fit_affine(n, [r[f"{e}_s_per_step"] for r in rows]) for e in ("bsm", "mujoco")}
+        out["fit_affine"] = common.attach_step_costs(rows, timing, "n_segments", per="per_segment_s")
     # over every size (the book's overview reads these)
     out["n_samples"] = sum(r["n_samples"] for r in rows)
     out["cross_engine_attitude_max_rad"] = max(r["cross_engine_attitude_max_rad"] for r in rows)
@@ -184,27 +140,17 @@ def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, A
 def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     """The physics checks (``CheckFailed`` naming the check, the value and the bound): at
     every N our BSM and our MuJoCo hub attitudes agree within 1e-12 rad over the window;
-    the root joints move (when the initial angle is not 0);
-    every step was recorded and the run reached the window; costs, when timed, are positive.
-
-    The root joints' range is checked against a tenth of what a rigid array would swing from
-    ``theta0_deg`` over the window: ``theta0 (1 - cos w t)``, at most ``theta0`` (``w`` of the
-    whole array on its root joint, :func:`natural_period` at N = 1)."""
-    w_t = 2.0 * math.pi / natural_period(p, 1) * p["window_s"]
-    swing_fraction = min(1.0, 0.5 * w_t**2)
+    the root joints move (when the initial angle is not 0) by at least a tenth of what a rigid
+    array would swing over the window (:func:`~.spacecraft_models.rigid_array_swing`);
+    every step was recorded and the run reached the window; costs, when timed, are positive."""
     for r in summary["rows"]:
         n = r["n_segments"]
         require(f"N = {n}: BSM vs MuJoCo hub attitude [rad]", r["cross_engine_attitude_max_rad"], ATTITUDE_BOUND_RAD)
-        require_true(f"N = {n}: every step recorded", r["n_samples"] == r["n_steps"] + 1,
-                     f"{r['n_samples']} samples for {r['n_steps']} steps")
-        require_true(f"N = {n}: the run covers the window", r["tf_s"] >= p["window_s"] * (1 - 1e-12),
-                     f"ends at {r['tf_s']!r} s, window {p['window_s']!r} s")
+        common.require_every_step(f"N = {n}", r, p["window_s"])
         if p["theta0_deg"] != 0:
             require(f"N = {n}: root joint range [rad]", r["root_theta_range_rad"], np.inf,
-                    above=0.1 * math.radians(abs(p["theta0_deg"])) * swing_fraction)
-        if "bsm_s_per_step" in r:
-            for e in ("bsm", "mujoco"):
-                require(f"N = {n}: {e} cost per step [s]", r[f"{e}_s_per_step"], np.inf, above=0.0)
+                    above=0.1 * rigid_array_swing(p, p["window_s"]))
+        common.require_positive_costs(f"N = {n}", r)
 
 
 run, bench = common.entry_points(__name__)

@@ -16,8 +16,8 @@ from .. import metrics
 from ..case import Case, TimeGrid, as_gravity
 from ..spacecraft import Hub, Spacecraft
 from . import common
-from .common import final_state_block, kepler_errors, kepler_truth, orbit_elements, orbit_period, require, require_true
-from .parameters import Param, check_horizon, common_parameters, validate
+from .common import final_states, kepler_errors, kepler_truth, orbit_elements, orbit_period, require
+from .parameters import Param, check_horizon, common_parameters, validator
 
 NAME = "scenarioCompareOrbit"
 
@@ -39,9 +39,7 @@ def _check(p: dict[str, Any]) -> None:
     check_horizon(p, "n_orbits", horizon(p)[0])
 
 
-def validate_parameters(**params: Any) -> dict[str, Any]:
-    """Defaults filled in and every value checked (``ValueError`` naming the parameter)."""
-    return validate(PARAMETERS, params, _check)
+validate_parameters = validator(PARAMETERS, _check)
 
 
 def horizon(p: dict[str, Any]) -> tuple[float, float]:
@@ -71,7 +69,7 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
         **metrics.max_differences(bsm, mj, ("position",)),
         "bsm_energy_drift": metrics.energy_drift(p["mu"], bsm.r_CN_N, bsm.v_CN_N),
         "mujoco_energy_drift": metrics.energy_drift(p["mu"], mj.r_CN_N, mj.v_CN_N),
-        "final_state": {"bsm": final_state_block(bsm, False), "mujoco": final_state_block(mj, False)},
+        "final_state": final_states(trajectories["main"], attitude=False),
     }
 
 
@@ -99,8 +97,7 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     energy_bound = 1e-9 * max(1.0, dt_scale)  # the energy error is RK4 truncation too
     require("BSM energy drift", summary["bsm_energy_drift"], energy_bound)
     require("MuJoCo energy drift", summary["mujoco_energy_drift"], energy_bound)
-    expected = int(round(summary["tf_s"] / p["record_dt"])) + 1
-    require_true("sample count", summary["n_samples"] == expected, f"{summary['n_samples']} samples, expected {expected}")
+    common.require_sample_count(summary["n_samples"], common.sample_count(summary["tf_s"], p["record_dt"]))
 
 
 run, bench = common.entry_points(__name__)

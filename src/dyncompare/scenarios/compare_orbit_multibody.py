@@ -20,15 +20,15 @@ from .. import metrics
 from ..case import Case, TimeGrid, as_gravity
 from . import common
 from . import compare_orbit_multibody_experiments as experiments
-from ..gravity_torque import rate_estimate
-from .common import final_state_block, initial_orbit_state, kepler_errors, kepler_truth, orbit_elements, orbit_period, require
-from .compare_orbit_multibody_experiments import check_experiments  # noqa: F401  (re-exported)
-from .parameters import Param, at_defaults, check_horizon, common_parameters, validate
+from ..gravity_torque import case_rate_estimate
+from .common import final_states, initial_orbit_state, kepler_errors, kepler_truth, orbit_elements, orbit_period, require
+from .compare_orbit_multibody_experiments import check_experiments, experiment_cases  # noqa: F401  (the scenario API)
+from .parameters import Param, at_defaults, check_horizon, common_parameters, validator
 from .spacecraft_models import SPACECRAFT_PARAMETERS, build_spacecraft, check_spacecraft_parameters, initial_state, inputs
 
 NAME = "scenarioCompareOrbitMultibody"
 REGIMES = {"compact": "Compact (hub + wheels)", "extended": "Extended (+ offset panels)"}
-TIMED = {regime: (lambda label: lambda p: label)(label) for regime, label in REGIMES.items()}
+TIMED = common.fixed_rows(REGIMES)
 TIMING_HEADER = "Regime"
 
 PARAMETERS: list[Param] = (
@@ -45,9 +45,7 @@ def _check(p: dict[str, Any]) -> None:
     experiments.check_parameters(p)
 
 
-def validate_parameters(**params: Any) -> dict[str, Any]:
-    """Defaults filled in and every value checked (``ValueError`` naming the parameter)."""
-    return validate(PARAMETERS, params, _check)
+validate_parameters = validator(PARAMETERS, _check)
 
 
 def horizon(p: dict[str, Any]) -> float:
@@ -67,22 +65,12 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
     return out
 
 
-def experiment_cases(p: dict[str, Any], cases: dict[str, Case]) -> dict[str, Case]:
-    """The gravity experiment and the floor ensemble (:mod:`.compare_orbit_multibody_experiments`)."""
-    return experiments.experiment_cases(p, cases)
-
-
-def gravity_gradient_rate_estimate(case: Case, a: float) -> float:
-    """:func:`dyncompare.gravity_torque.rate_estimate` [rad/s^2] of a case's spacecraft at t = 0."""
-    return rate_estimate(case.spacecraft, case.initial.hinge_theta, case.mu, a)
-
-
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
     """The gravity-gradient estimate and, per regime, the metrics of the scenario contract; then the
     experiments' blocks when they ran (``compact_floor_ensemble``, ``gravity_experiment``,
     ``gravity_gradient_along_trajectory``)."""
-    s: dict[str, Any] = {"gravity_gradient_rate_estimate_radps2": gravity_gradient_rate_estimate(
-        cases["extended"], orbit_elements(p).a)}
+    s: dict[str, Any] = {"gravity_gradient_rate_estimate_radps2": case_rate_estimate(cases["extended"],
+                                                                                     orbit_elements(p).a)}
     for regime in REGIMES:
         bsm, mj = trajectories[regime]["bsm"], trajectories[regime]["mujoco"]
         s[regime] = {
@@ -93,7 +81,7 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
         }
         s[regime]["attitude_accel_scale_from_peak_radps2"] = float(
             2.0 * s[regime]["cross_engine_attitude_max_rad"] / float(bsm.t_s[-1]) ** 2)
-        s[regime]["final_state"] = {"bsm": final_state_block(bsm, True), "mujoco": final_state_block(mj, True)}
+        s[regime]["final_state"] = final_states(trajectories[regime])
     s.update(experiments.summarize(p, cases, trajectories))
     return s
 
@@ -121,8 +109,8 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     (:func:`check_experiments`) when they ran."""
     c, e = summary["compact"], summary["extended"]
     steps_scale = max(1.0, (p["dt"] / 0.1) ** 4)  # RK4 truncation grows as dt^4
-    n = int(horizon(p) // p["record_dt"]) + 1
-    common.require_true("sample count", c["n_samples"] == e["n_samples"] == n)
+    for block in (c, e):
+        common.require_sample_count(block["n_samples"], int(horizon(p) // p["record_dt"]) + 1)
     require("compact: cross-engine CoM [m]", c["cross_engine_orbit_max_m"], 1e-6 * steps_scale)
     if p["bsm_gravity_gradient"] != "system_inertia":  # else the BSM turns the hub's own inertia, MuJoCo does not
         require("compact: cross-engine wheel speed [rad/s]", c["cross_engine_wheel_speed_max_radps"], 1e-6)

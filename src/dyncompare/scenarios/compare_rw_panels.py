@@ -20,9 +20,10 @@ import numpy as np
 from .. import metrics
 from ..case import Case, TimeGrid
 from . import common
-from .common import final_state_block, require, require_true
-from .parameters import Param, at_defaults, check_whole_multiple, common_parameters, validate
+from .common import final_states, require, require_sample_count, sample_count
+from .parameters import FREE_FLOATING, Param, at_defaults, check_whole_multiple, common_parameters, validator
 from .spacecraft_models import build_spacecraft, check_spacecraft_parameters, initial_state, inputs, spacecraft_parameters
+from .spacecraft_models import wheel_mass_fraction
 
 NAME = "scenarioCompareRwPanels"
 #: wheel-body mass [kg] of the diagnostic run that removes the wheel-mass model difference
@@ -57,13 +58,7 @@ def _check(p: dict[str, Any]) -> None:
     check_whole_multiple(p, "tf", "record_dt")
 
 
-def validate_parameters(**params: Any) -> dict[str, Any]:
-    """Defaults filled in and every value checked (``ValueError`` naming the parameter).
-
-    ``mu`` and the orbit elements are accepted (common to every notebook) but unused: the
-    spacecraft floats free at the origin.
-    """
-    return validate(PARAMETERS, params, _check)
+validate_parameters = validator(PARAMETERS, _check, FREE_FLOATING)
 
 
 def _case(p: dict[str, Any], engines=("bsm", "mujoco"), name: str = "free floating") -> Case:
@@ -78,12 +73,6 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
     BSM's balanced wheels carry no mass at all)."""
     return {"main": _case(p), "massless_wheels": _case({**p, "rw_mass": NEAR_MASSLESS_WHEEL_KG}, ("mujoco",),
                                                         "near-massless MuJoCo wheels")}
-
-
-def wheel_mass_fraction(sc) -> float:
-    """Mass of the MuJoCo wheel bodies over the total mass [-] (the BSM wheels carry none)."""
-    m_wheels = sum(w.mass for w in sc.wheels)
-    return float(m_wheels / (sc.hub.mass + sum(p.mass for p in sc.panels) + m_wheels))
 
 
 def cross_engine_metrics(bsm, mj) -> dict[str, float]:
@@ -108,7 +97,7 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
         **cross_engine_metrics(bsm, mj),
         "wheel_mass_fraction": wheel_mass_fraction(cases["main"].spacecraft),
         "near_massless_wheels": {"rw_mass_kg": NEAR_MASSLESS_WHEEL_KG, **cross_engine_metrics(bsm, massless)},
-        "final_state": {"bsm": final_state_block(bsm, True), "mujoco": final_state_block(mj, True)},
+        "final_state": final_states(trajectories["main"]),
         "panel_theta_amplitude_rad": float(np.abs(bsm.panel_theta).max()),
     }
 
@@ -144,8 +133,7 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     if at_defaults(PARAMETERS, p, ignore=("panel_layout",)):
         for key, bound in DEFAULT_BOUNDS[p["panel_layout"]].items():
             require(f"defaults ({p['panel_layout']}): cross-engine {key}", summary[f"cross_engine_{key}"], bound)
-    n = int(round(p["tf"] / p["record_dt"])) + 1
-    require_true("sample count", summary["n_samples"] == n, f"{summary['n_samples']} samples, expected {n}")
+    require_sample_count(summary["n_samples"], sample_count(p["tf"], p["record_dt"]))
 
 
 run, bench = common.entry_points(__name__)

@@ -20,23 +20,23 @@ from typing import Any
 import numpy as np
 
 from .. import metrics
-from ..attitude.momentum import analytic_momentum, cumulative_integral, momentum_error  # noqa: F401
+from ..attitude.momentum import sampled_momentum_errors
 from ..case import Case, Inputs, InitialState, TimeGrid, as_gravity
 from ..spacecraft import Hub, Spacecraft
 from ..spacecraft.description import check_inertia
 from . import common
-from .common import final_state_block, initial_orbit_state, orbit_elements, require, require_true
+from .common import final_states, initial_orbit_state, orbit_elements, require, require_sample_count, require_true
 from . import compare_torque_experiments as experiments
 from .compare_torque_experiments import check_floor_ensemble, experiment_cases  # noqa: F401  (the scenario API)
-from .floors import dt_exponent, log_median_standard_error  # noqa: F401  (re-exported)
-from .parameters import Param, check_whole_multiple, common_parameters, validate
+from .floors import bias_roundoff_estimate
+from .parameters import Param, check_whole_multiple, common_parameters, validator
 
 NAME = "scenarioCompareTorque"
 #: the two cases of the scenario (also the ``bench`` regimes), with their table labels
 CASES = {"orbiting": "Orbiting", "at_rest": "At rest"}
 #: dt divisors of the MuJoCo motion floor study: dt, dt/2, dt/4
 DT_REFINEMENTS = (1, 2, 4)
-TIMED = {case: (lambda label: lambda p: label)(label) for case, label in CASES.items()}
+TIMED = common.fixed_rows(CASES)
 TIMING_HEADER = "Case"
 
 PARAMETERS: list[Param] = common_parameters(dt=0.1, record_dt=1.0) + [
@@ -47,14 +47,14 @@ PARAMETERS: list[Param] = common_parameters(dt=0.1, record_dt=1.0) + [
     Param("omega0_B", [0.02, -0.01, 0.03], "rad/s", "initial body rate (attitude identity)", kind="list", length=3),
     Param("tf", 600.0, "s", "horizon, a whole multiple of record_dt", low=0.0, low_open=True),
 ]
+
+
 def _check(p: dict[str, Any]) -> None:
     check_inertia("inertia_diag", p["inertia_diag"])
     check_whole_multiple(p, "tf", "record_dt")
 
 
-def validate_parameters(**params: Any) -> dict[str, Any]:
-    """Defaults filled in and every value checked (``ValueError`` naming the parameter)."""
-    return validate(PARAMETERS, params, _check)
+validate_parameters = validator(PARAMETERS, _check)
 
 
 def _case(p: dict[str, Any], motion: str, dt: float, every_step: bool = False, engines=("bsm", "mujoco")) -> Case:
@@ -84,12 +84,8 @@ def momentum(p: dict[str, Any], trajectories: dict) -> dict[str, dict[str, tuple
     """``{motion: {engine: (t_s, |H - H_analytic| / |H_analytic|)}}`` on the record_dt grid,
     from the every-step runs (the quadrature is then far below the engines' own error)."""
     every = int(round(p["record_dt"] / p["dt"]))
-    out = {}
-    for m in CASES:
-        fine = trajectories[f"{m}_fine"]
-        out[m] = {e: (fine[e].t_s[::every], momentum_error(fine[e], np.diag(p["inertia_diag"]), p["torque_B"])[::every])
-                  for e in ("bsm", "mujoco")}
-    return out
+    return {m: sampled_momentum_errors({e: trajectories[f"{m}_fine"][e] for e in ("bsm", "mujoco")},
+                                       np.diag(p["inertia_diag"]), p["torque_B"], every) for m in CASES}
 
 
 def motion_by_dt(p: dict[str, Any], trajectories: dict) -> dict[float, tuple[np.ndarray, np.ndarray]]:
@@ -99,14 +95,6 @@ def motion_by_dt(p: dict[str, Any], trajectories: dict) -> dict[float, tuple[np.
         orb, rest = (trajectories[m if k == 1 else f"{m}_dt{k}"]["mujoco"] for m in CASES)
         out[p["dt"] / k] = (orb.t_s, metrics.attitude_difference(orb.sigma_BN, rest.sigma_BN))
     return out
-
-
-def bias_roundoff_estimate(p: dict[str, Any]) -> float:
-    """``eps m |v0|^2 / (trace(I)/3)`` [rad/s^2]: the scale of the round-off in MuJoCo's bias
-    force at orbital speed (an identically-zero ``m v x v`` formed from products of size
-    ``m |v|^2``), as an angular acceleration."""
-    _, v0 = initial_orbit_state(p["mu"], orbit_elements(p))
-    return float(np.finfo(float).eps * p["mass"] * (v0 @ v0) / (sum(p["inertia_diag"]) / 3.0))
 
 
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
@@ -120,7 +108,8 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
         **metrics.max_differences(orb["bsm"], rest["bsm"], ("attitude",), "bsm_motion_"),
         **metrics.max_differences(orb["mujoco"], rest["mujoco"], ("attitude", "rate"), "mujoco_motion_"),
         **metrics.max_differences(coast, rest["mujoco"], ("attitude",), "mujoco_coasting_"),
-        "bias_roundoff_estimate_radps2": bias_roundoff_estimate(p),
+        "bias_roundoff_estimate_radps2": bias_roundoff_estimate(p["mass"], cases["orbiting"].initial.v_CN_N,
+                                                                p["inertia_diag"]),
         "mujoco_motion_attitude_max_rad_by_dt": {f"{dt:g}": float(a.max()) for dt, (_, a) in by_dt.items()},
     }
     if "orbiting/mujoco/com_relative" in trajectories:  # the experiments (our engines only)
@@ -132,7 +121,7 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
             **metrics.max_differences(b, mj, ("attitude", "rate")),
             "bsm_momentum_error_max": float(mom[m]["bsm"][1].max()),
             "mujoco_momentum_error_max": float(mom[m]["mujoco"][1].max()),
-            "final_state": {"bsm": final_state_block(b, True), "mujoco": final_state_block(mj, True)},
+            "final_state": final_states(trajectories[m]),
         }
     return s
 
@@ -161,16 +150,14 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     require("BSM orbiting vs at rest [rad]", summary["bsm_motion_attitude_max_rad"], np.nextafter(0.0, 1.0))
     require("MuJoCo orbiting vs at rest [rad]", summary["mujoco_motion_attitude_max_rad"], 1e-4, above=1e-10)
     require("MuJoCo coasting vs at rest [rad]", summary["mujoco_coasting_attitude_max_rad"], 1e-4, above=1e-10)
-    floors = list(summary["mujoco_motion_attitude_max_rad_by_dt"].values())
-    experiments.check_floor_ensemble(summary)
-    for f, dt in zip(floors, summary["mujoco_motion_attitude_max_rad_by_dt"]):
+    check_floor_ensemble(summary)
+    for dt, f in summary["mujoco_motion_attitude_max_rad_by_dt"].items():
         require(f"MuJoCo orbiting vs at rest at dt = {dt} s [rad]", f, 1e-4, above=1e-10)
     rtol = 1e-6 * max(1.0, (p["dt"] / 0.1) ** 4)
     for m in CASES:
         for e in ("bsm", "mujoco"):
             require(f"{e} momentum error, {m}", summary[m][f"{e}_momentum_error_max"], rtol if m == "orbiting" else 0.1 * rtol)
-    n = int(round(p["tf"] / p["record_dt"])) + 1
-    require_true("sample count", summary["orbiting"]["n_samples"] == summary["at_rest"]["n_samples"] == n)
+        require_sample_count(summary[m]["n_samples"], common.sample_count(p["tf"], p["record_dt"]))
 
 
 run, bench = common.entry_points(__name__)

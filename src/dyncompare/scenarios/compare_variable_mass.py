@@ -8,7 +8,7 @@ attitude (``use_thruster=False``: no thrust, the same mass flow as a leak). Our 
 rewritten at every evaluation, the mass-rate terms as generalized forces) run the same
 :class:`~dyncompare.case.varmass.VarMassCase`. Two experiments give the causes of the
 differences: MuJoCo with the other gravity model, and the BSM without (or with) Basilisk's
-first-stage mass-flow lag.
+first-stage mass-flow lag (:mod:`.compare_variable_mass_experiments`).
 """
 
 from __future__ import annotations
@@ -24,11 +24,14 @@ from ..attitude import dcm_to_quaternion, quaternion_to_mrp
 from ..case import InitialState, TimeGrid, as_gravity
 from ..case.options import CHOICES, EngineOptions
 from ..case.varmass import VarMassCase
+from ..reference.documented import VARIABLE_MASS_COMPONENT_FIGURES, VARIABLE_MASS_FIGURES as BASILISK_FIGURES
 from ..spacecraft.propulsion import series_spacecraft
 from ..varmass_metrics import burn_metrics, velocity_frame
 from . import common
+from . import compare_variable_mass_experiments as experiments
 from .common import orbit_elements, require, require_true
-from .parameters import Param, at_defaults as _at_defaults, check_whole_multiple, common_parameters, validate
+from .compare_variable_mass_experiments import experiment_cases  # noqa: F401  (the scenario API)
+from .parameters import Param, at_defaults as _at_defaults, check_whole_multiple, common_parameters, validator
 
 NAME = "scenarioCompareVariableMass"
 
@@ -49,19 +52,6 @@ PARAMETERS: list[Param] = [
 #: case label -> runtime-table row
 TIMED = {"main": lambda p: f"Variable-mass burn ({p['duration_s']:g} s, dt={p['dt']:g} s)"}
 TIMING_HEADER = "Case"
-#: Basilisk's documented figures of the burn, as rounded there (value, half a unit of its last digit)
-BASILISK_FIGURES = {
-    "propellant_depleted_fraction": (0.116351, 5e-7),
-    "wet_mass_change_fraction": (0.0581756, 5e-8),
-    "mass_final_kg": (2825.4733, 5e-5),
-    "semi_major_axis_rise_m": (243180.09, 5e-3),
-    "speed_change_m_s": (78.5907, 5e-5),
-    "rocket_delta_v_m_s": (137.54, 5e-3),
-    "angle_to_velocity_frame_rad": (0.7268, 5e-5),
-    "pitch_rate_retention": (0.710, 5e-4),
-    "max_abs_phi_rad": (0.0269, 5e-5),
-    "max_abs_theta_rad": (0.0276, 5e-5),
-}
 #: the mass budget: 18000 RK4 updates of five masses <= 1000 kg, 18000 x 5 x ulp(1000 kg) [kg]
 MASS_BUDGET_KG = 1e-8
 #: BSM vs MuJoCo with the same (uniform) gravity: the round-off floor over the burn [rad]
@@ -72,9 +62,7 @@ def _check(p: dict[str, Any]) -> None:
     check_whole_multiple(p, "duration_s", "record_dt")
 
 
-def validate_parameters(**params: Any) -> dict[str, Any]:
-    """Defaults filled in and every value checked (``ValueError`` naming the parameter)."""
-    return validate(PARAMETERS, params, _check)
+validate_parameters = validator(PARAMETERS, _check)
 
 
 def initial_state(p: dict[str, Any]) -> InitialState:
@@ -85,33 +73,12 @@ def initial_state(p: dict[str, Any]) -> InitialState:
     return InitialState(r, v, sigma, np.array([0.0, n, 0.0]))
 
 
-def _case(p: dict[str, Any], *, gravity: str, lag: bool, engines=("bsm", "mujoco"), name="main") -> VarMassCase:
-    grid = TimeGrid.from_horizon(p["dt"], p["duration_s"], p["record_dt"], horizon_name="duration_s")
-    return VarMassCase(series_spacecraft(p["use_thruster"]), initial_state(p), grid, as_gravity(p["mu"]),
-                       engines=engines, name=name, first_stage_zero_flow=lag,
-                       options=EngineOptions(mujoco_gravity=gravity, mujoco_frame="com_relative"))
-
-
 def cases(p: dict[str, Any]) -> dict[str, VarMassCase]:
     """One case: the burn (or the leak) on both engines."""
-    return {"main": _case(p, gravity=p["mujoco_gravity"], lag=p["first_stage_zero_flow"])}
-
-
-def experiment_cases(p: dict[str, Any], cases: dict) -> dict[str, VarMassCase]:
-    """MuJoCo with the other gravity model, the BSM with the other first-stage flow."""
-    other = next(g for g in CHOICES["mujoco_gravity"] if g != p["mujoco_gravity"])
-    return {"other_gravity": _case(p, gravity=other, lag=p["first_stage_zero_flow"], engines=("mujoco",),
-                                   name=f"MuJoCo, gravity {other}"),
-            "other_lag": _case(p, gravity=p["mujoco_gravity"], lag=not p["first_stage_zero_flow"], engines=("bsm",),
-                               name="BSM, other first-stage flow")}
-
-
-def expected_final_mass(p: dict[str, Any], case: VarMassCase) -> float:
-    """Initial mass minus the integral of the flow [kg]: with the lag, the first RK4 stage of
-    the first step (weight dt / 6) has no thruster flow."""
-    sc = case.spacecraft
-    missing = sc.thruster.mass_flow * case.grid.h / 6.0 if case.first_stage_zero_flow and sc.use_thruster else 0.0
-    return sc.wet_mass - sc.mass_flow * case.grid.tf + missing
+    grid = TimeGrid.from_horizon(p["dt"], p["duration_s"], p["record_dt"], horizon_name="duration_s")
+    return {"main": VarMassCase(series_spacecraft(p["use_thruster"]), initial_state(p), grid, as_gravity(p["mu"]),
+                                name="main", first_stage_zero_flow=p["first_stage_zero_flow"],
+                                options=EngineOptions(mujoco_gravity=p["mujoco_gravity"], mujoco_frame="com_relative"))}
 
 
 def summarize(p: dict[str, Any], cases: dict, trajectories: dict) -> dict[str, Any]:
@@ -119,11 +86,8 @@ def summarize(p: dict[str, Any], cases: dict, trajectories: dict) -> dict[str, A
     main, runs = cases["main"], trajectories["main"]
     isp = main.spacecraft.thruster.isp
     h = {e: runs[e].extras["history"] for e in ("bsm", "mujoco")}
-    m_end = expected_final_mass(p, main)
+    m_end = main.expected_final_mass
     att = metrics.attitude_difference(h["bsm"].sigma_BN, h["mujoco"].sigma_BN)
-    h_other = trajectories["other_gravity"]["mujoco"].extras["history"]
-    att_other = metrics.attitude_difference(h["bsm"].sigma_BN, h_other.sigma_BN)
-    m_lag = burn_metrics(trajectories["other_lag"]["bsm"].extras["history"], p["mu"], isp)
     m = {e: burn_metrics(h[e], p["mu"], isp) for e in h}
     return {
         "n_samples": runs["bsm"].n_samples,
@@ -141,16 +105,7 @@ def summarize(p: dict[str, Any], cases: dict, trajectories: dict) -> dict[str, A
             "angle_to_velocity_frame_diff_rad": m["mujoco"]["angle_to_velocity_frame_rad"]
             - m["bsm"]["angle_to_velocity_frame_rad"],
         },
-        "experiments": {
-            "other_gravity": {"mujoco_gravity": cases["other_gravity"].options.mujoco_gravity,
-                              "attitude_max_rad": float(att_other.max()),
-                              "angle_to_velocity_frame_rad":
-                                  burn_metrics(h_other, p["mu"], isp)["angle_to_velocity_frame_rad"]},
-            "other_lag": {"first_stage_zero_flow": cases["other_lag"].first_stage_zero_flow,
-                          **{f"{k}_change": m_lag[k] - m["bsm"][k] for k in
-                             ("propellant_used_kg", "semi_major_axis_rise_m", "speed_change_m_s",
-                              "angle_to_velocity_frame_rad")}},
-        },
+        "experiments": experiments.summarize(p, cases, trajectories, m["bsm"]),
     }
 
 
@@ -178,7 +133,7 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     * with the same (uniform) gravity the engines' attitudes agree to
       :data:`SAME_MODEL_ATTITUDE_RAD`, so a larger per-body difference is the gravity model;
     * at the defaults our BSM reproduces Basilisk's documented figures to the digits they are
-      quoted to (:data:`BASILISK_FIGURES`; the 1e-9 agreement with a live Basilisk run is the
+      quoted to (:data:`~dyncompare.reference.documented.VARIABLE_MASS_FIGURES`; the 1e-9 agreement with a live Basilisk run is the
       validation tests').
     """
     for e in ("bsm", "mujoco"):
@@ -192,10 +147,9 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     if at_defaults(p):
         for key, (want, tol) in BASILISK_FIGURES.items():
             require(f"BSM {key} vs Basilisk {want}", abs(summary["bsm"][key] - want), tol)
-        require("BSM CoM shift z vs Basilisk 0.02856 m", abs(summary["bsm"]["com_shift_B_m"][2] - 0.02856), 5e-6)
-    expected = int(round(summary["tf_s"] / p["record_dt"])) + 1
-    require_true("sample count", summary["n_samples"] == expected,
-                 f"{summary['n_samples']} samples, expected {expected}")
+        want, tol = VARIABLE_MASS_COMPONENT_FIGURES["com_shift_z_m"]
+        require(f"BSM CoM shift z vs Basilisk {want} m", abs(summary["bsm"]["com_shift_B_m"][2] - want), tol)
+    common.require_sample_count(summary["n_samples"], common.sample_count(summary["tf_s"], p["record_dt"]))
 
 
 run, bench = common.entry_points(__name__)

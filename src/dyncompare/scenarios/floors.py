@@ -83,6 +83,15 @@ def spread_factor(stats: dict[str, Any]) -> float:
     return float(stats["max"] / stats["min"]) if stats["min"] > 0 else math.inf
 
 
+def bias_roundoff_estimate(mass: float, v_N, inertia_diag) -> float:
+    """``eps m |v|^2 / (trace(I)/3)`` [rad/s^2]: the scale of the round-off in MuJoCo's bias
+    force of a free body of ``mass`` [kg] and principal inertia ``inertia_diag`` [kg m^2] at
+    the speed ``|v_N|`` [m/s] (an identically-zero ``m v x v`` formed from products of size
+    ``m |v|^2``), as an angular acceleration."""
+    v = np.asarray(v_N, float)
+    return float(np.finfo(float).eps * mass * (v @ v) / (sum(inertia_diag) / 3.0))
+
+
 def ulp_cases(base, n: int, label, **changes) -> dict[str, Any]:
     """``{label(k): case}``: ``base`` (a :class:`~dyncompare.case.Case`) from each of the
     ``n`` one-ulp perturbations of its initial hub rate (:func:`ulp_ensemble`), with

@@ -182,6 +182,25 @@ def validate(
     return out
 
 
+#: the note of a free-floating scenario's ``validate_parameters`` (its orbit parameters unused)
+FREE_FLOATING = ("``mu`` and the orbit elements are accepted (common to every notebook) but unused: the\n"
+                 "    spacecraft floats free at the origin.")
+
+
+def validator(spec: list[Param], extra_checks: Callable[[dict[str, Any]], None] | None = None,
+              note: str = "") -> Callable[..., dict[str, Any]]:
+    """A scenario's ``validate_parameters(**params)``: :func:`validate` of ``params`` against
+    ``spec`` with the scenario's ``extra_checks`` (consistency beyond ranges; they may also
+    normalize a value in place); ``note`` is appended to its docstring."""
+
+    def validate_parameters(**params: Any) -> dict[str, Any]:
+        return validate(spec, params, extra_checks)
+
+    validate_parameters.__doc__ = ("Defaults filled in and every value checked (``ValueError`` naming the parameter)."
+                                   + (f"\n\n    {note}\n    " if note else ""))
+    return validate_parameters
+
+
 #: parameters that choose how a scenario runs and where its files go, not the physics
 RUN_OPTIONS = ("results_dir", "save_timing", "timing_trials")
 

@@ -1,7 +1,8 @@
 """The spacecraft of the multibody scenarios, built once from scenario parameters (the single
 source both engines are generated from): the reaction-wheel-and-panel spacecraft
 (:data:`SPACECRAFT_PARAMETERS`, :func:`build_spacecraft`) and the hub with two arrays of
-hinged-chain segments (:data:`CHAIN_ARRAY_PARAMETERS`, :func:`chain_spacecraft`)."""
+hinged-chain segments (:data:`CHAIN_ARRAY_PARAMETERS`, :func:`chain_spacecraft`, with the
+step rule :func:`chain_step` and the DOF axis :func:`chain_dof` of Basilisk's series)."""
 
 from __future__ import annotations
 
@@ -119,6 +120,12 @@ def initial_state(p: dict[str, Any], sc: Spacecraft, r_CN_N, v_CN_N) -> InitialS
                         hinge_theta_dot=np.zeros(n_p))
 
 
+def wheel_mass_fraction(sc: Spacecraft) -> float:
+    """Mass of the MuJoCo wheel bodies over the total mass [-] (the BSM wheels carry none)."""
+    m_wheels = sum(w.mass for w in sc.wheels)
+    return float(m_wheels / (sc.hub.mass + sum(p.mass for p in sc.panels) + m_wheels))
+
+
 def inputs(p: dict[str, Any], sc: Spacecraft, *, wheel_torques: bool = True) -> Inputs:
     """The wheels' constant motor torques ``rw_torque`` (off with ``wheel_torques=False``)."""
     return Inputs.build(len(sc.wheels), len(sc.panels), wheel_torque=p["rw_torque"] if wheel_torques else None)
@@ -164,3 +171,46 @@ def chain_spacecraft(p: dict[str, Any], n: int) -> Spacecraft:
 def chain_natural_period(p: dict[str, Any], n: int) -> float:
     """``T_n = 2 pi sqrt((I_bar + m d^2) / k)`` [s] of one segment of an ``n``-segment array on one joint."""
     return HingedChain.from_array("a", n, p["array_mass"], p["array_length"], p["panel_k"], p["panel_c"]).natural_period()
+
+
+
+#: steps per natural period of one segment in the step rule dt(N) = min(dt, T_n / CHAIN_PERIOD_STEPS)
+CHAIN_PERIOD_STEPS = 200
+#: smallest step the rule may give [s] (Basilisk's task period is whole nanoseconds)
+MIN_STEP_S = 1e-9
+
+
+def chain_step(p: dict[str, Any], n: int) -> float:
+    """The step rule ``dt(N) = min(dt, T_n / 200)`` [s] (before Basilisk's nanosecond rounding):
+    :data:`CHAIN_PERIOD_STEPS` steps per :func:`chain_natural_period`, at most ``dt``."""
+    return min(p["dt"], chain_natural_period(p, n) / CHAIN_PERIOD_STEPS)
+
+
+def check_chain_parameters(p: dict[str, Any], counts: list[int]) -> None:
+    """Physical consistency beyond ranges: the hub inertia tensor, and a step rule
+    (:func:`chain_step`) of at least :data:`MIN_STEP_S` at every segment count of ``counts``
+    (``ValueError`` naming ``dt`` or ``panel_k``)."""
+    check_inertia("hub_inertia", p["hub_inertia"])
+    for n in counts:
+        dt = chain_step(p, n)
+        if not dt >= MIN_STEP_S:
+            culprit = "dt" if p["dt"] < MIN_STEP_S else "panel_k"
+            raise ValueError(
+                f"parameter {culprit!r} = {p[culprit]!r} is invalid: the step rule dt(N) = min(dt, T_n/200) gives "
+                f"{dt:.3g} s at N = {n} (array_mass {p['array_mass']!r} kg, array_length {p['array_length']!r} m, "
+                f"panel_k {p['panel_k']!r} N m/rad); expected at least {MIN_STEP_S:g} s"
+            )
+
+
+def chain_dof(n: int) -> int:
+    """The DOF axis of Basilisk's script, ``6 + 4 N`` (its definition; the mechanical
+    degrees of freedom are 6 + 2 N: the hub and one joint per segment of two arrays)."""
+    return 6 + 4 * n
+
+
+def rigid_array_swing(p: dict[str, Any], t: float) -> float:
+    """What a rigid array swings on its root joint from ``theta0_deg`` over ``t`` [s], at
+    most: ``|theta0| min(1, (w t)^2 / 2)`` [rad] (``theta0 (1 - cos w t)`` bounded, ``w`` of the
+    whole array on its root joint, :func:`chain_natural_period` at N = 1)."""
+    w_t = 2.0 * math.pi / chain_natural_period(p, 1) * t
+    return math.radians(abs(p["theta0_deg"])) * min(1.0, 0.5 * w_t**2)

@@ -24,6 +24,7 @@ import numpy as np
 from ..case import Case, InitialState, TimeGrid
 from ..scenarios import compare_flex_panels
 from ..scenarios.parameters import Param
+from ..scenarios.spacecraft_models import chain_spacecraft
 from . import pareto
 from .pareto import Config
 
@@ -76,12 +77,12 @@ def flex_panels_parameters(p: dict[str, Any]) -> dict[str, Any]:
 
 
 def base_case(p: dict[str, Any]) -> Case:
-    """The flexible spacecraft of scenarioCompareFlexPanels (:func:`compare_flex_panels.spacecraft
-    <dyncompare.scenarios.compare_flex_panels.spacecraft>`) on the reference configuration
+    """The flexible spacecraft of scenarioCompareFlexPanels (:func:`~dyncompare.scenarios.spacecraft_models.chain_spacecraft`
+    of its parameters) on the reference configuration
     (rkf78 at ``adaptive_dt``, ``reference_tol``), final state recorded only; the system CoM
     at rest at the origin."""
     fp = flex_panels_parameters(p)
-    sc = compare_flex_panels.spacecraft(fp, p["n_segments"])
+    sc = chain_spacecraft(fp, p["n_segments"])
     grid = TimeGrid.from_horizon(p["adaptive_dt"], p["tf"], None)
     return Case(sc, InitialState(np.zeros(3), np.zeros(3), omega_BN_B=fp["omega0_B"]), grid, integrator="rkf78",
                 tol=p["reference_tol"], name=f"pareto flex panels N={p['n_segments']}")
