@@ -19,7 +19,8 @@ except ImportError:  # pragma: no cover - exercised only without numba
 JIT_ENABLED: bool = _numba is not None and os.environ.get("DYNCOMPARE_DISABLE_JIT", "0") != "1"
 
 
-def jit(func: Callable[..., Any] | None = None, *, cache: bool = True, inline: str = "never", nrt: bool = True):
+def jit(func: Callable[..., Any] | None = None, *, cache: bool = True, inline: str = "never", nrt: bool = True,
+        nogil: bool = False):
     """Compile ``func`` with numba in nopython mode (cached on disk), or return it unchanged.
 
     Parameters
@@ -39,13 +40,19 @@ def jit(func: Callable[..., Any] | None = None, *, cache: bool = True, inline: s
         kernel compiled so must not allocate (numba refuses to compile it if it does: "NRT
         required but not enabled") nor return an array; the views it takes live only
         while it runs, inside arrays its caller holds.
+    nogil : bool
+        Release the GIL while the compiled function runs (the integrator loops: two
+        propagations in two threads then run on two cores at once; what they call runs
+        inside them and needs no option of its own).
     """
 
     def wrap(f: Callable[..., Any]) -> Callable[..., Any]:
         if not JIT_ENABLED:
             f.py_func = f  # type: ignore[attr-defined]
             return f
-        options = {} if nrt else {"_nrt": False}
+        options: dict[str, Any] = {} if nrt else {"_nrt": False}
+        if nogil:
+            options["nogil"] = True
         return _numba.njit(cache=cache, inline=inline, error_model="numpy", fastmath=False, **options)(f)
 
     return wrap(func) if func is not None else wrap

@@ -7,6 +7,7 @@ a :class:`Trajectory` of physical outputs (system CoM, hub attitude, joint state
 
 from __future__ import annotations
 
+import copy
 import time
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
@@ -127,6 +128,18 @@ class Engine(ABC):
         False (the default): only after each macro step."""
         return False
 
+    def release_kernels(self, args) -> None:
+        """Take back the ``args`` of a :meth:`kernels` call once its propagation is over (an
+        engine may hand its scratch to the next propagation); default: nothing."""
+
+    def start_state(self) -> np.ndarray:
+        """A fresh copy of :meth:`initial_state`, computed once per engine (its case is
+        frozen; the MuJoCo engine's takes milliseconds, more than a short run)."""
+        y0 = self.__dict__.get("_start_state")
+        if y0 is None:
+            y0 = self.__dict__["_start_state"] = np.array(self.initial_state(), dtype=np.float64)
+        return y0.copy()
+
     def propagate(self, grid: TimeGrid | None = None, compiled: bool | None = None) -> Trajectory:
         """Propagate from the initial state with the shared RK4 and return the outputs.
 
@@ -141,9 +154,15 @@ class Engine(ABC):
         grid = self.case.grid if grid is None else grid
         compiled = JIT_ENABLED if compiled is None else compiled
         rhs, post_step, args = self.kernels(compiled)
+        try:
+            return self._propagate(grid, compiled, rhs, post_step, args)
+        finally:
+            self.release_kernels(args)
+
+    def _propagate(self, grid: TimeGrid, compiled: bool, rhs, post_step, args) -> Trajectory:
         pre_step = self.pre_step_kernel(compiled)
         h, n_steps = grid.h, grid.n_steps
-        y0 = self.initial_state()
+        y0 = self.start_state()
         if pre_step is not None:
             pre_step(0.0, y0, args)
         post_step(y0, args)  # the zero-length step at t = 0 (shadow switch / normalization)
@@ -170,10 +189,13 @@ class Engine(ABC):
             )
         runtime = time.perf_counter() - start
         traj = self.outputs(t_s, states, switches)
+        if grid.record_every == 0:  # the one sample is the final state: the same outputs
+            traj.final = copy.deepcopy(traj)
+        else:
+            traj.final = self.outputs(np.array([n_steps * h]), final[None, :], switches)
         traj.runtime_s = runtime
         if counts is not None:
             traj.extras["step_counts"] = counts
-        traj.final = self.outputs(np.array([n_steps * h]), final[None, :], switches)
         return traj
 
 

@@ -187,7 +187,7 @@ def next_step(h, err, inv_p, time_left):
     return h_new
 
 
-@jit(cache=False, nrt=False)
+@jit(cache=False, nrt=False, nogil=True)
 def _adaptive_loop(step, rhs, pre_step, post_step, s, p, t0, y, macro_h, k_start, k_stop, record_every, args,
                    rel_tols, abs_tol, bounds, h_min, records, n_rec, work, sol, diff, counts, fail,
                    project):

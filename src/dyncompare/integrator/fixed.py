@@ -20,7 +20,7 @@ from .step import step_functions
 from .tableau import RK4, ButcherTableau, scheme as _scheme
 
 
-@jit(cache=False, nrt=False)
+@jit(cache=False, nrt=False, nogil=True)
 def _fixed_loop(step, rhs, pre_step, post_step, t0, y, h, k_start, k_stop, record_every, args, records, n_rec,
                 work):
     """Steps ``k_start .. k_stop - 1`` (step ``k`` starts at ``t0 + k h``); records ``y``

@@ -126,7 +126,7 @@ def _module_text(loop, a: np.ndarray, c: np.ndarray, weights: np.ndarray, in_pla
         "@jit(cache=True, nrt=False)",
         step,
         "",
-        "@jit(cache=True, nrt=False)",
+        "@jit(cache=True, nrt=False, nogil=True)",
         _loop_source(loop),
     ])
 

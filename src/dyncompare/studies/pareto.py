@@ -36,11 +36,12 @@ wall time scaled to ``tf``); each of our rows gets ``basilisk_wall_s`` and
 (:func:`side_by_side`). Benchmark numbers: reported, never asserted. That phase is left
 out of the harness figures, like the ``compare_workers`` re-runs.
 
-Every (configuration, engine) is one task (:func:`run_task`) on dask.distributed worker
-processes (a ``LocalCluster`` of ``n_workers`` by default, an existing cluster with
-``scheduler``), or in this process with ``n_workers = 0``. Each worker process compiles the
-integrator loop once per (engine, scheme, weights) group it runs; :func:`assign_workers`
-keeps each group on as few workers as the balance allows.
+Every (configuration, engine) is one task (:func:`run_task`) on dask.distributed workers
+(a ``LocalCluster`` of ``n_workers`` threads in this process by default, whose propagations
+release the GIL, see :mod:`.tasks`; an existing cluster with ``scheduler``), or in this
+process with ``n_workers = 0``. Basilisk's tasks run on worker processes. A worker process
+compiles (or loads) the integrator loop once per (engine, scheme, weights) group it runs;
+:func:`assign_workers` keeps each group on as few workers as the balance allows.
 """
 
 from __future__ import annotations
@@ -261,7 +262,7 @@ def sweep_parameters(*, tf: float, euler_dts: list, rk2_dts: list, rk4_dts: list
         Param("results_dir", "results", kind="path", doc="where the JSON, CSV and SVG files go"),
         Param("scheduler", None, kind="path",
               doc="address of a running dask scheduler (e.g. 'tcp://127.0.0.1:8786'); None starts a LocalCluster"),
-        Param("n_workers", 2, "-", "LocalCluster worker processes (1 thread each); 0 runs every task in this process",
+        Param("n_workers", 2, "-", "LocalCluster workers (threads of this process; Basilisk's: processes); 0 runs every task in this process",
               kind="int", low=0),
         Param("compare_workers", compare_workers, "-",
               "other LocalCluster sizes the sweep is re-run at, for its wall time only", kind="list", low=1.0),
@@ -494,7 +495,7 @@ def execute_basilisk(study: Study, p: dict[str, Any]) -> tuple[list[dict[str, An
     specs = plan_basilisk(study, p)
     results: list[dict[str, Any]] = []
     info = tasks.run_tasks(run_task, specs, p["n_workers"], p["scheduler"], results.append, assign=assign_workers,
-                           key_of=lambda s: f"{study.name}-{s['engine']}-{s['key']}", what="study")
+                           key_of=lambda s: f"{study.name}-{s['engine']}-{s['key']}", what="study", processes=True)
     return results, info
 
 
@@ -523,13 +524,14 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
         The spec plus ``status`` (``ok``, ``diverged``, ``refused``), ``message``,
         ``sigma_BN`` and ``r_BN_N`` (final, lists), ``wall_s`` (median) and
         ``wall_trials_s``, ``warmup_s``, ``build_s``, ``rhs_evaluations``, ``accepted``,
-        ``rejected``, ``trials_identical``, ``pid``, ``task_wall_s``, and the CPU time of
-        this process during the warm-up and during the timed runs, ``warmup_cpu_s`` and
-        ``runs_cpu_s`` (below the wall times when the process waited for a core).
+        ``rejected``, ``trials_identical``, ``pid``, ``worker`` (:func:`.tasks.worker_id`),
+        ``task_wall_s``, and the CPU time of this task's thread during the warm-up and
+        during the timed runs, ``warmup_cpu_s`` and ``runs_cpu_s`` (below the wall times
+        when the worker waited for a core).
     """
     start = time.perf_counter()
     out: dict[str, Any] = {k: v for k, v in spec.items() if k != "params"}
-    out.update(pid=os.getpid(), host=os.uname().nodename, status="ok", message=None, wall_s=None,
+    out.update(pid=os.getpid(), worker=tasks.worker_id(), host=os.uname().nodename, status="ok", message=None, wall_s=None,
                wall_trials_s=[], warmup_s=0.0, warmup_cpu_s=0.0, runs_cpu_s=0.0, build_s=0.0, sigma_BN=None, r_BN_N=None, rhs_evaluations=None,
                accepted=None, rejected=None, trials_identical=None)
     config = _config_of(spec)
@@ -545,14 +547,14 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
     out["build_s"] = time.perf_counter() - start
     trajectories = []
     try:
-        t0, c0 = time.perf_counter(), time.process_time()
+        t0, c0 = time.perf_counter(), time.thread_time()
         PlannedRun(planned.engine, planned.grid.with_steps(1)).execute()
-        out["warmup_s"], out["warmup_cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
-        c0 = time.process_time()
+        out["warmup_s"], out["warmup_cpu_s"] = time.perf_counter() - t0, time.thread_time() - c0
+        c0 = time.thread_time()
         while len(trajectories) < spec["timing_trials"] and (
                 not trajectories or sum(t.runtime_s for t in trajectories) < spec.get("timing_budget_s", math.inf)):
             trajectories.append(planned.execute())
-        out["runs_cpu_s"] = time.process_time() - c0
+        out["runs_cpu_s"] = time.thread_time() - c0
     except Exception as exc:  # noqa: BLE001 - every raised error of a propagation is a divergence
         out.update(status="diverged", message=f"{type(exc).__name__}: {exc}", task_wall_s=time.perf_counter() - start)
         return out
@@ -605,7 +607,7 @@ def _cost_breakdown(results: list[dict[str, Any]]) -> dict[str, Any]:
     core shows a CPU time below its wall time)."""
     per: dict[int, dict[str, float]] = {}
     for r in results:
-        w = per.setdefault(r["pid"], {"compile_s": 0.0, "compile_cpu_s": 0.0, "build_s": 0.0, "runs_s": 0.0,
+        w = per.setdefault(r["worker"], {"compile_s": 0.0, "compile_cpu_s": 0.0, "build_s": 0.0, "runs_s": 0.0,
                                       "runs_cpu_s": 0.0, "task_s": 0.0, "tasks": 0})
         w["compile_s"] += r["warmup_s"]
         w["compile_cpu_s"] += r["warmup_cpu_s"]
@@ -696,7 +698,7 @@ def _row(res: dict[str, Any], ref: dict[str, Any] | None) -> dict[str, Any]:
         "accepted_steps": res["accepted"], "rejected_steps": res["rejected"],
         "trials_identical": res["trials_identical"], "warmup_s": res["warmup_s"],
         "warmup_cpu_s": res["warmup_cpu_s"], "build_s": res["build_s"],
-        "worker_pid": res["pid"],
+        "worker_pid": res["pid"], "worker": res["worker"],
     }
     if res["status"] == "ok" and ref is not None and ref["status"] == "ok":
         row["attitude_error_rad"] = float(metrics.attitude_difference(np.array(res["sigma_BN"]),
@@ -1044,6 +1046,7 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
     figures = plot_results(summary)
     t_figures = time.perf_counter()
     summary["execution"].update(n_tasks=len(results), worker_pids=sorted({r["pid"] for r in results}),
+                                workers=sorted({r["worker"] for r in results}),
                                 scheduler=p["scheduler"], threads_per_worker=1)
     summary["by_workers"] = by_workers
     summary["final_states_identical_across_worker_counts"] = identical

@@ -7,12 +7,21 @@ kernels under one scheme), so :func:`assign_workers` keeps each group on as few 
 the balance allows, and :func:`run_tasks` runs the specs in this process or on a
 ``LocalCluster`` (or an existing scheduler), handing each result to a callback as it
 arrives.
+
+The ``LocalCluster`` of our engines' tasks is one of threads in this process
+(``processes=False``): the integrator loops release the GIL (:func:`dyncompare.jit.jit`'s
+``nogil``), so two workers propagate on two cores at once, and the cluster starts in a
+fraction of a second with nothing to import or compile again, where worker processes take
+seconds to start and stop and compile every loop once more each. Basilisk's tasks, whose
+C++ engines hold the GIL, run on worker processes (``processes=True``).
 """
 
 from __future__ import annotations
 
 import logging
 import math
+import os
+import threading
 import time
 import uuid
 from typing import Any, Callable
@@ -62,9 +71,15 @@ def assign_workers(specs: list[Spec], workers: list[str], group_of: Callable[[Sp
     return out
 
 
+def worker_id() -> str:
+    """Who runs the current task: ``"<pid>:<thread name>"`` (one thread per worker, so a
+    dask worker of either kind, or this process when the tasks run here)."""
+    return f"{os.getpid()}:{threading.current_thread().name}"
+
+
 def run_tasks(run_task: Callable[[Spec], dict[str, Any]], specs: list[Spec], n_workers: int, scheduler: str | None,
               callback: Callable[[dict[str, Any]], None], *, assign: Callable[[list[Spec], list[str]], list[str]],
-              key_of: Callable[[Spec], str], what: str) -> dict[str, Any]:
+              key_of: Callable[[Spec], str], what: str, processes: bool = False) -> dict[str, Any]:
     """Run ``run_task`` on every spec and hand each result to ``callback`` as it completes.
 
     Parameters
@@ -73,7 +88,7 @@ def run_tasks(run_task: Callable[[Spec], dict[str, Any]], specs: list[Spec], n_w
         Module-level (picklable) function of one spec.
     n_workers : int
         ``0`` without ``scheduler``: in this process, in order. Otherwise the size of the
-        ``LocalCluster`` started here (one thread per process, work stealing off: it would
+        ``LocalCluster`` started here (one thread per worker, work stealing off: it would
         move tasks away from the worker that has their group compiled).
     scheduler : str, optional
         Address of an existing dask scheduler (its workers are used as they are).
@@ -84,6 +99,9 @@ def run_tasks(run_task: Callable[[Spec], dict[str, Any]], specs: list[Spec], n_w
         A readable, unique dask key prefix of a spec.
     what : str
         The study, for the error message when dask is missing.
+    processes : bool
+        The ``LocalCluster``'s workers are processes (tasks that hold the GIL: Basilisk's)
+        or threads of this process (default: tasks whose propagation releases it).
 
     Returns
     -------
@@ -107,7 +125,7 @@ def run_tasks(run_task: Callable[[Spec], dict[str, Any]], specs: list[Spec], n_w
     cluster = None
     if scheduler is None:
         with dask.config.set({"distributed.scheduler.work-stealing": False}):
-            cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+            cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=processes,
                                    dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(cluster)
     else:

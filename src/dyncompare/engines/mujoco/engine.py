@@ -15,6 +15,8 @@ v_O]``. The outputs are inertial either way (``r_CN_N = r_O +`` the CoM in the f
 
 from __future__ import annotations
 
+import threading
+
 import mujoco
 import numpy as np
 
@@ -117,6 +119,13 @@ class _MujocoEngine(Engine):
         self.com_relative = case.options.mujoco_frame == "com_relative"
         #: the workspace of the latest kernels() call per path (inspection only: kernel_data)
         self._latest: dict[bool, _k.Workspace] = {}
+        #: workspaces handed back by finished propagations, per path, and those lent out
+        #: (an ``mjData`` costs 1.5-2 ms to allocate through the bindings, more than a short run)
+        self._free: dict[bool, list[_k.Workspace]] = {True: [], False: []}
+        self._lent: dict[int, tuple[bool, _k.Workspace]] = {}
+        self._lock = threading.Lock()
+        #: per thread, the scratch ``mjData`` of :meth:`outputs` and :meth:`initial_com_B`
+        self._scratch = threading.local()
 
     def state_names(self) -> list[str]:
         """``<joint>.<coordinate>`` for every ``qpos`` then every ``qvel`` entry (then
@@ -162,15 +171,42 @@ class _MujocoEngine(Engine):
         """``(rhs, post_step, args)``; ``compiled`` picks the numba/C-API fast path.
 
         The fast path needs numba; with JIT disabled (``DYNCOMPARE_DISABLE_JIT=1``) the
-        reference kernels are returned instead. Every call builds a fresh
-        :meth:`workspace` (one ``mjData`` per propagation).
+        reference kernels are returned instead. Every call gets a :meth:`workspace` (one
+        ``mjData`` and input latch) that no other propagation holds: one handed back by a
+        finished propagation (:meth:`release_kernels`), else a fresh one. What a
+        propagation reads of its workspace it writes first (``qpos``, ``qvel``, the loads,
+        ``ctrl``; the latch from the case's inputs at t = 0 or by the input hook), so a
+        handed-back one gives the same bits as a fresh one.
         """
         compiled = self._compiled(compiled)
-        ws = self.workspace(compiled)
+        with self._lock:
+            ws = self._free[compiled].pop() if self._free[compiled] else None
+        if ws is None:
+            ws = self.workspace(compiled)
+        else:
+            ws.inp[:] = self.layout.inp
+            ws.ctrl_value[:] = self.layout.ctrl_value
+        with self._lock:
+            self._lent[id(ws.args)] = (compiled, ws)
         self._latest[compiled] = ws
         if compiled:
             return _k.compiled_rhs, _k.compiled_post_step, ws.args
         return _k.reference_rhs, _k.reference_post_step, ws.args
+
+    def release_kernels(self, args) -> None:
+        """Take back the workspace of ``args`` for the next propagation."""
+        with self._lock:
+            lent = self._lent.pop(id(args), None)
+            if lent is not None:
+                self._free[lent[0]].append(lent[1])
+
+    def scratch_data(self) -> mujoco.MjData:
+        """This thread's scratch ``mjData`` for evaluations outside the kernels (outputs,
+        the initial CoM); every use sets ``qpos`` and ``qvel`` first."""
+        d = getattr(self._scratch, "data", None)
+        if d is None:
+            d = self._scratch.data = mujoco.MjData(self.model)
+        return d
 
     def pre_step_kernel(self, compiled: bool):
         """The input latch run at the start of every step, or None when the inputs are constant."""
@@ -313,7 +349,7 @@ class MujocoMultibodyEngine(_MujocoEngine):
     def initial_com_B(self) -> tuple[np.ndarray, np.ndarray]:
         """Initial system CoM ``c`` from the hub origin [m] and its hub-frame rate ``c'``
         [m/s] from the initial hinge rates, from the compiled MuJoCo masses."""
-        d = mujoco.MjData(self.model)  # per call: propagations may run at once
+        d = self.scratch_data()
         init = self.case.initial
         d.qpos[:] = self.model.qpos0
         d.qvel[:] = 0.0
@@ -392,7 +428,7 @@ class MujocoMultibodyEngine(_MujocoEngine):
         r_O, v_O = self.frame_origin(states)
         n = qpos.shape[0]
         r_C, v_C = np.empty((n, 3)), np.empty((n, 3))
-        d = mujoco.MjData(self.model)  # per call: propagations may run at once
+        d = self.scratch_data()
         com = subtree_system_com if self.sc.chains else None  # a chain case records every step
         for k in range(n):
             d.qpos[:] = qpos[k]
