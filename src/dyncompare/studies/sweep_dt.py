@@ -17,11 +17,12 @@ slope from the largest steps down and marks where round-off takes over (the erro
 decreasing, or leaves the fitted line by more than ``roundoff_factor``).
 
 Every ``(case, engine, dt)`` and every reference is one task (:func:`run_task`), run on
-dask.distributed worker processes (a ``LocalCluster`` by default, an existing cluster with
-``scheduler``) or, with ``n_workers = 0``, in this process. The runtime of a task is the
+dask.distributed workers (a ``LocalCluster`` of threads in this process by default, whose
+propagations release the GIL, see :mod:`.tasks`; an existing cluster with ``scheduler``)
+or, with ``n_workers = 0``, in this process. The runtime of a task is the
 median propagation time of ``timing_trials`` runs with recorders off, after a one-step
 warm-up (JIT) and the recorded run that gives the error (fewer runs for the long ones:
-``timing_budget_s``). Each worker process compiles the shared RK4 loop once per engine
+``timing_budget_s``). Each worker process compiles (or loads) the shared RK4 loop once per engine
 kernel it runs, so :func:`assign_workers` keeps each kernel group on as few workers as
 the balance allows.
 """
@@ -85,7 +86,7 @@ PARAMETERS: list[Param] = [
     Param("results_dir", "results", kind="path", doc="where the JSON, CSV, SVG files and the per-case folders go"),
     Param("scheduler", None, kind="path",
           doc="address of a running dask scheduler (e.g. 'tcp://127.0.0.1:8786'); None starts a LocalCluster"),
-    Param("n_workers", 2, "-", "LocalCluster worker processes (1 thread each); 0 runs every case in this process",
+    Param("n_workers", 2, "-", "LocalCluster workers (threads of this process); 0 runs every case in this process",
           kind="int", low=0),
     Param("compare_workers", [1], "-", "other LocalCluster sizes the whole sweep is re-run at, for its wall time only",
           kind="list", low=1.0),
