@@ -124,9 +124,9 @@ comparison-runtime-tables: venv
 # _build/html; the notebooks were executed by papermill (execute_notebooks: off).
 book: $(BOOK_ENV)
 ifeq ($(BASILISK),1)
-	$(DYNCOMPARE) bench-basilisk --trials 3 >/dev/null
+	$(DYNCOMPARE) bench-basilisk --trials 5 >/dev/null
 else
-	if $(PY) -c 'import Basilisk' 2>/dev/null; then $(DYNCOMPARE) bench-basilisk --trials 3 >/dev/null; \
+	if $(PY) -c 'import Basilisk' 2>/dev/null; then $(DYNCOMPARE) bench-basilisk --trials 5 >/dev/null; \
 	else echo "BASILISK=0: Basilisk not installed; the validation chapter and the Basilisk columns say 'not run'"; \
 	  rm -f $(RESULTS)/validationBasilisk.json $(RESULTS)/basilisk_runtime.csv $(RESULTS)/basilisk_runtime.json; fi
 endif
