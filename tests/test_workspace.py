@@ -123,3 +123,50 @@ def test_named_slots_are_distinct_and_in_range():
                         (chain, ck.CHAIN_SIZE), (flags, mk.N_FLAGS)):
         assert len(set(slots)) == len(slots) and max(slots) < size
     assert mk.CompiledArgs._fields[:2] == ("m_addr", "d_addr") and len(mk.CompiledArgs._fields) == 27
+
+
+@needs_jit
+def test_a_finished_propagation_hands_its_mujoco_workspace_back():
+    """After a propagation its ``mjData`` serves the next one (no 1.5-2 ms allocation per
+    run), with the input latch back at the case's t = 0 values; one that is still lent out
+    is never handed to a second caller."""
+    case = scheduled_case(0.6)
+    mj = MujocoMultibodyEngine(case)
+    first = _states(mj.propagate(compiled=True))
+    (returned,) = mj._free[True]
+    assert not np.array_equal(returned.inp, mj.layout.inp)  # the schedule switched during the run (can fail)
+    _, _, again = mj.kernels(True)
+    assert again is returned.args  # handed back, reused
+    np.testing.assert_array_equal(again.inp, mj.layout.inp)
+    np.testing.assert_array_equal(again.ctrl_value, mj.layout.ctrl_value)
+    _, _, other = mj.kernels(True)  # `again` is lent out: a fresh one
+    assert other.d_addr != again.d_addr
+    mj.release_kernels(again)
+    mj.release_kernels(other)
+    np.testing.assert_array_equal(_states(mj.propagate(compiled=True)), first)
+    np.testing.assert_array_equal(_states(MujocoMultibodyEngine(case).propagate(compiled=True)), first)
+
+
+def test_start_state_is_computed_once_and_handed_out_as_copies():
+    """The engine's start state is its initial state, computed once; a caller that changes
+    its copy does not change the next one."""
+    mj = MujocoMultibodyEngine(scheduled_case())
+    a = mj.start_state()
+    np.testing.assert_array_equal(a, mj.initial_state())
+    a[:] = np.nan
+    np.testing.assert_array_equal(mj.start_state(), mj.initial_state())
+
+
+@needs_jit
+def test_the_integrator_loops_release_the_gil():
+    """The compiled loops (the generic ones and the generated, disk-cached ones) are
+    compiled ``nogil``: the studies' thread workers propagate on two cores at once."""
+    from dyncompare.integrator import adaptive, fixed, loop_cache
+    from dyncompare.integrator.driver import no_input
+    from dyncompare.integrator.tableau import RK4
+
+    for loop in (fixed._fixed_loop, adaptive._adaptive_loop):
+        assert loop.targetoptions.get("nogil") is True, loop.__name__
+    text = loop_cache._module_text(fixed._fixed_loop, RK4.a_array, RK4.c_array, RK4.weights()[:1], True,
+                                   mk.compiled_rhs, no_input, mk.compiled_post_step)
+    assert text is not None and "@jit(cache=True, nrt=False, nogil=True)\ndef run(" in text
