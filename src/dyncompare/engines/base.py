@@ -7,10 +7,9 @@ a :class:`Trajectory` of physical outputs (system CoM, hub attitude, joint state
 
 from __future__ import annotations
 
-import copy
 import time
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
@@ -67,6 +66,13 @@ class Trajectory:
     @property
     def n_samples(self) -> int:
         return int(self.t_s.size)
+
+    def copy(self) -> "Trajectory":
+        """A copy whose arrays (and the arrays of ``extras``) are copies; ``final`` is shared."""
+        arrays = {f.name: getattr(self, f.name).copy() for f in fields(self)
+                  if isinstance(getattr(self, f.name), np.ndarray)}
+        extras = {k: v.copy() if isinstance(v, np.ndarray) else v for k, v in self.extras.items()}
+        return replace(self, **arrays, extras=extras)
 
 
 class Engine(ABC):
@@ -190,7 +196,7 @@ class Engine(ABC):
         runtime = time.perf_counter() - start
         traj = self.outputs(t_s, states, switches)
         if grid.record_every == 0:  # the one sample is the final state: the same outputs
-            traj.final = copy.deepcopy(traj)
+            traj.final = traj.copy()
         else:
             traj.final = self.outputs(np.array([n_steps * h]), final[None, :], switches)
         traj.runtime_s = runtime
