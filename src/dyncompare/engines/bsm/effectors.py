@@ -22,6 +22,67 @@ _Z33 = np.zeros((3, 3))
 _Z3 = np.zeros(3)
 
 
+def sum_mass_properties(effectors, y: np.ndarray, m: float, mc: np.ndarray, inertia: np.ndarray):
+    """The hub's mass properties plus every effector's ``mass_properties`` (in order).
+
+    Parameters
+    ----------
+    effectors : sequence
+        Objects with ``mass_properties(y, omega)`` (this module's and the variable-mass ones).
+    y : ndarray (n,)
+        State (``omega_BN_B`` at ``y[9:12]``).
+    m : float
+        Hub mass [kg].
+    mc : ndarray (3,)
+        Hub mass times its CoM from B [kg m], B axes.
+    inertia : ndarray (3, 3)
+        Hub inertia about B [kg m^2] (not modified when there are effectors; returned as given
+        when there are none).
+
+    Returns
+    -------
+    tuple
+        System mass [kg], ``sum m_j r_j`` [kg m], ``sum m_j r'_j`` [kg m/s], inertia about B
+        [kg m^2] and the effectors' inertia rate [kg m^2/s], all B axes.
+    """
+    omega = y[9:12]
+    mc_prime = np.zeros(3)
+    inertia_prime = np.zeros((3, 3))
+    for e in effectors:
+        m_j, r_j, r_prime_j, I_j, I_prime_j = e.mass_properties(y, omega)
+        m += m_j
+        mc = mc + m_j * r_j
+        mc_prime = mc_prime + m_j * r_prime_j
+        inertia = inertia + I_j
+        inertia_prime = inertia_prime + I_prime_j
+    return m, mc, mc_prime, inertia, inertia_prime
+
+
+def add_contributions(effectors, y: np.ndarray, sigma: np.ndarray, omega: np.ndarray, g_N: np.ndarray,
+                      BN: np.ndarray, blocks: tuple) -> None:
+    """Add every effector's ``contributions(y, sigma, omega, g_N, BN)`` (in order) into ``blocks``.
+
+    Parameters
+    ----------
+    effectors : sequence
+        Objects with ``contributions`` (this module's and the variable-mass ones).
+    y, sigma, omega, g_N, BN
+        State, hub MRP, hub rate [rad/s] (B), gravity at the system CoM [m/s^2] (N), ``[BN]``.
+    blocks : tuple of ndarray
+        ``(A, B, C, D, v_tr, v_rot)``, (3, 3) and (3,), accumulated in place (their units those
+        of the hub equations, :doc:`equations </book/equations>`).
+    """
+    A, B, C, D, v_tr, v_rot = blocks
+    for e in effectors:
+        A_j, B_j, C_j, D_j, v_tr_j, v_rot_j = e.contributions(y, sigma, omega, g_N, BN)
+        A += A_j
+        B += B_j
+        C += C_j
+        D += D_j
+        v_tr += v_tr_j
+        v_rot += v_rot_j
+
+
 class ReactionWheelEffector:
     """Balanced reaction wheel: state ``Omega`` (speed relative to B about ``g_hat``).
 

@@ -31,7 +31,7 @@ from ..base import Engine, Trajectory
 from . import gravity_gradient as gg
 from . import kernel
 from .chain import HingedChainEffector
-from .effectors import HingedPanelEffector, ReactionWheelEffector
+from .effectors import HingedPanelEffector, ReactionWheelEffector, add_contributions, sum_mass_properties
 
 HUB_STATE_NAMES = [f"{n}[{i}]" for n in ("r_BN_N", "v_BN_N", "sigma_BN", "omega_BN_B") for i in range(3)]
 
@@ -124,19 +124,8 @@ class BsmEngine(Engine):
     # ------------------------------------------------------------------ mass properties
     def mass_properties(self, y: np.ndarray):
         """System mass [kg], CoM ``c`` from B [m], ``c'`` [m/s], inertia about B and its rate."""
-        omega = y[9:12]
-        m = self.m_hub
-        mc = self.m_hub * self.r_hub
-        mc_prime = np.zeros(3)
-        inertia = self.I_hub.copy()
-        inertia_prime = np.zeros((3, 3))
-        for e in self.effectors:
-            m_j, r_j, r_prime_j, I_j, I_prime_j = e.mass_properties(y, omega)
-            m += m_j
-            mc = mc + m_j * r_j
-            mc_prime = mc_prime + m_j * r_prime_j
-            inertia = inertia + I_j
-            inertia_prime = inertia_prime + I_prime_j
+        m, mc, mc_prime, inertia, inertia_prime = sum_mass_properties(
+            self.effectors, y, self.m_hub, self.m_hub * self.r_hub, self.I_hub.copy())
         return m, mc / m, mc_prime / m, inertia, inertia_prime
 
     def initial_state(self) -> np.ndarray:
@@ -177,14 +166,7 @@ class BsmEngine(Engine):
         D = np.zeros((3, 3))
         v_tr = np.zeros(3)
         v_rot = np.zeros(3)
-        for e in self.effectors:
-            A_j, B_j, C_j, D_j, v_tr_j, v_rot_j = e.contributions(y, sigma, omega, g_N, BN)
-            A += A_j
-            B += B_j
-            C += C_j
-            D += D_j
-            v_tr += v_tr_j
-            v_rot += v_rot_j
+        add_contributions(self.effectors, y, sigma, omega, g_N, BN, (A, B, C, D, v_tr, v_rot))
         ct = skew(c)
         A += m * np.eye(3)
         B += -m * ct

@@ -38,6 +38,7 @@ import numpy as np
 from ...attitude import mrp_rate_matrix, mrp_to_dcm, skew
 from ...orbits.gravity import gravity_field
 from ...spacecraft.propulsion import VarMassSpacecraft
+from .effectors import add_contributions, sum_mass_properties
 
 _Z3 = np.zeros(3)
 _Z33 = np.zeros((3, 3))
@@ -350,19 +351,8 @@ class VarMassBsm:
     def mass_properties(self, y: np.ndarray, mdot_sc: float = 0.0):
         """System mass [kg], CoM ``c`` from B [m], Basilisk's ``c'`` [m/s] (with its
         ``-mdot c / m^2`` term), inertia about B [kg m^2] and the effectors' inertia rate."""
-        omega = y[9:12]
-        m = self.m_hub
-        mc = np.zeros(3)
-        mcp = np.zeros(3)
-        inertia = self.I_hub.copy()
-        inertia_prime = np.zeros((3, 3))
-        for e in self.effectors:
-            m_j, r_j, rp_j, I_j, Ip_j = e.mass_properties(y, omega)
-            m += m_j
-            mc = mc + m_j * r_j
-            mcp = mcp + m_j * rp_j
-            inertia = inertia + I_j
-            inertia_prime = inertia_prime + Ip_j
+        m, mc, mcp, inertia, inertia_prime = sum_mass_properties(self.effectors, y, self.m_hub, np.zeros(3),
+                                                                 self.I_hub.copy())
         c = mc / m
         c_prime = mcp / m - mdot_sc * c / m / m
         return m, c, c_prime, inertia, inertia_prime
@@ -414,14 +404,7 @@ class VarMassBsm:
         v_tr = (-2.0 * m * np.cross(omega, c_prime) - m * np.cross(omega, np.cross(omega, c))
                 - 2.0 * mdot_sc * (c_prime + np.cross(omega, c)))
         v_rot = -np.cross(omega, inertia @ omega) - inertia_prime @ omega
-        for e in self.effectors:
-            A_j, B_j, C_j, D_j, vt_j, vr_j = e.contributions(y, sigma, omega, g_N, BN)
-            A += A_j
-            B += B_j
-            C += C_j
-            D += D_j
-            v_tr += vt_j
-            v_rot += vr_j
+        add_contributions(self.effectors, y, sigma, omega, g_N, BN, (A, B, C, D, v_tr, v_rot))
         F_g_B = m * (BN @ g_N)
         v_tr += F_g_B + self.F_B
         v_rot += np.cross(c, F_g_B) + self.tau_B
