@@ -31,14 +31,9 @@ def _trajectory(name: str, layout: VarMassBsm, t_s: np.ndarray, states_bsm: np.n
                       extras={"history": h})
 
 
-class VarMassBsmEngine(Engine):
-    """Our variable-mass BSM on a :class:`~dyncompare.case.varmass.VarMassCase`."""
-
-    name = "bsm"
-
-    def __init__(self, case):
-        self.case = case
-        self.model = _bsm_model(case)
+class _VarMassEngine(Engine):
+    """What the two variable-mass engines share: ``self.case`` and a ``self.model`` with
+    ``state_names()`` and ``initial_state(r_CN_N, v_CN_N, sigma_BN, omega_BN_B)``."""
 
     def state_names(self) -> list[str]:
         return self.model.state_names()
@@ -46,6 +41,16 @@ class VarMassBsmEngine(Engine):
     def initial_state(self) -> np.ndarray:
         s = self.case.initial
         return self.model.initial_state(s.r_CN_N, s.v_CN_N, s.sigma_BN, s.omega_BN_B)
+
+
+class VarMassBsmEngine(_VarMassEngine):
+    """Our variable-mass BSM on a :class:`~dyncompare.case.varmass.VarMassCase`."""
+
+    name = "bsm"
+
+    def __init__(self, case):
+        self.case = case
+        self.model = _bsm_model(case)
 
     def kernels(self, compiled: bool):
         """Fresh kernel arguments (the first-evaluation counter at 0)."""
@@ -62,7 +67,7 @@ class VarMassBsmEngine(Engine):
         return _trajectory(self.name, self.model, t_s, np.atleast_2d(states), switches)
 
 
-class VarMassMujocoEngine(Engine):
+class VarMassMujocoEngine(_VarMassEngine):
     """Our variable-mass MuJoCo model on a :class:`~dyncompare.case.varmass.VarMassCase`
     (``case.options``: gravity per body or uniform, inertial or CoM-relative frame)."""
 
@@ -76,13 +81,6 @@ class VarMassMujocoEngine(Engine):
         self.model = VarMassMujoco(case.spacecraft, case.mu, gravity=o.mujoco_gravity, frame=o.mujoco_frame,
                                    first_stage_zero_flow=case.first_stage_zero_flow, update_only=case.update_only)
         self.layout = _bsm_model(case)
-
-    def state_names(self) -> list[str]:
-        return self.model.state_names()
-
-    def initial_state(self) -> np.ndarray:
-        s = self.case.initial
-        return self.model.initial_state(s.r_CN_N, s.v_CN_N, s.sigma_BN, s.omega_BN_B)
 
     def kernels(self, compiled: bool):
         rhs, post, args, _ = self.model.kernels(compiled)
