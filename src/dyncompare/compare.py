@@ -85,19 +85,10 @@ def _conserved(case: Case) -> dict[str, bool]:
 @project_style()
 def figures(name: str, trajectories: dict[str, Trajectory]) -> dict[str, Any]:
     """``attitude`` and ``com`` (each engine against the first), ``rate`` (every engine)."""
-    first, *others = list(trajectories)
-    ref = trajectories[first]
     figs = {}
-    if ref.sigma_BN is not None:
-        fig, ax = new_figure()
-        for e in others:
-            ax.semilogy(ref.t_s, semilogy_floor(metrics.attitude_difference(ref.sigma_BN, trajectories[e].sigma_BN)),
-                        color=ENGINE_COLORS.get(e), label=f"{e} vs {first}")
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("hub attitude difference [rad] (exact zeros at 1e-18)")
-        ax.set_title(f"{name}: hub attitude, each engine against {first}")
-        ax.legend(loc="best")
-        figs["attitude"] = fig
+    if next(iter(trajectories.values())).sigma_BN is not None:
+        figs["attitude"] = _difference_figure(name, trajectories, metrics.attitude_difference, "sigma_BN",
+                                              "hub attitude", "hub attitude difference [rad]")
         fig, axes = new_figure(nrows=3, figsize=(7.0, 6.0), sharex=True)
         for i, ax in enumerate(axes):
             for e, tr in trajectories.items():
@@ -107,16 +98,27 @@ def figures(name: str, trajectories: dict[str, Trajectory]) -> dict[str, Any]:
         axes[0].legend(loc="best", fontsize=8)
         axes[-1].set_xlabel("time [s]")
         figs["rate"] = fig
+    figs["com"] = _difference_figure(name, trajectories, metrics.position_difference, "r_CN_N", "system CoM",
+                                     "system CoM difference [m]")
+    return figs
+
+
+def _difference_figure(name: str, trajectories: dict[str, Trajectory], difference, field: str, what: str,
+                       ylabel: str):
+    """Each engine's ``difference(first.field, engine.field)`` against the first engine over time
+    [s], log scale (exact zeros at 1e-18); ``what`` names the quantity in the title, ``ylabel``
+    carries its unit."""
+    first, *others = list(trajectories)
+    ref = trajectories[first]
     fig, ax = new_figure()
     for e in others:
-        ax.semilogy(ref.t_s, semilogy_floor(metrics.position_difference(ref.r_CN_N, trajectories[e].r_CN_N)),
+        ax.semilogy(ref.t_s, semilogy_floor(difference(getattr(ref, field), getattr(trajectories[e], field))),
                     color=ENGINE_COLORS.get(e), label=f"{e} vs {first}")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("system CoM difference [m] (exact zeros at 1e-18)")
-    ax.set_title(f"{name}: system CoM, each engine against {first}")
+    ax.set_ylabel(f"{ylabel} (exact zeros at 1e-18)")
+    ax.set_title(f"{name}: {what}, each engine against {first}")
     ax.legend(loc="best")
-    figs["com"] = fig
-    return figs
+    return fig
 
 
 def summary(case: Case, trajectories: dict[str, Trajectory], source: str) -> dict[str, Any]:
