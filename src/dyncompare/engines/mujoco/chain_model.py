@@ -20,7 +20,7 @@ import mujoco
 
 from ...spacecraft import Hub
 from ...spacecraft.chain import HingedChain
-from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, frame_values, set_body_inertia
+from .spec_parts import _principal, dcm_to_mujoco_quat, frame_values, free_hub_spec, set_body_inertia
 
 
 def chain_body_name(chain_name: str, i: int) -> str:
@@ -74,12 +74,7 @@ def hub_chains_spec(hub: Hub, chains: Sequence[HingedChain]) -> mujoco.MjSpec:
     names = [c.name for c in chains]
     if len(set(names)) != len(names):
         raise ValueError(f"chains must have distinct names, got {names!r}")
-    spec = _new_spec("hub_chains")
-    body = spec.worldbody.add_body(name=HUB_BODY)
-    body.add_freejoint(name=HUB_JOINT)
-    body.explicitinertial = True
-    body.mass = hub.mass
-    body.ipos = hub.r_BcB_B.tolist()
+    spec, body = free_hub_spec("hub_chains", hub.mass, hub.r_BcB_B.tolist())
     set_body_inertia(body, hub.inertia_Bc_B)
     for chain in chains:
         add_chain(body, chain)

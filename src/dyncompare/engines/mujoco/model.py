@@ -25,7 +25,8 @@ import numpy as np
 
 from ...spacecraft import Spacecraft
 from .chain_model import add_chain
-from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, frame_values, set_body_inertia  # noqa: F401,E501
+from .spec_parts import (HUB_BODY, HUB_JOINT, _new_spec, _principal, dcm_to_mujoco_quat, free_hub_spec,  # noqa: F401
+                         frame_values, set_body_inertia)
 
 POINT_MASS_BODY = "body"
 POINT_MASS_JOINTS = ("x", "y", "z")
@@ -87,12 +88,7 @@ def point_mass_model(mass: float, inertia_diag) -> mujoco.MjModel:
 
 def multibody_spec(sc: Spacecraft) -> mujoco.MjSpec:
     """The uncompiled spec of :func:`multibody_model` (for inspection, export or extension)."""
-    spec = _new_spec("multibody")
-    hub = spec.worldbody.add_body(name=HUB_BODY)
-    hub.add_freejoint(name=HUB_JOINT)
-    hub.explicitinertial = True
-    hub.mass = sc.hub.mass
-    hub.ipos = sc.hub.r_BcB_B.tolist()
+    spec, hub = free_hub_spec("multibody", sc.hub.mass, sc.hub.r_BcB_B.tolist())
     set_body_inertia(hub, sc.core_inertia)
 
     for w in sc.wheels:

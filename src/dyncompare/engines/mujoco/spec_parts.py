@@ -109,3 +109,22 @@ def _new_spec(model_name: str) -> mujoco.MjSpec:
     spec.option.gravity = [0.0, 0.0, 0.0]
     spec.option.disableflags = int(mujoco.mjtDisableBit.mjDSBL_CONTACT) | int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
     return spec
+
+
+def free_hub_spec(model_name: str, mass: float, ipos: list[float]):
+    """A :func:`_new_spec` holding the free-floating hub body :data:`HUB_BODY` (free joint
+    :data:`HUB_JOINT`, explicit inertial of ``mass`` [kg] at ``ipos`` [m], body axes); the
+    caller sets the hub's inertia and adds its children.
+
+    Returns
+    -------
+    tuple
+        ``(spec, hub)``: the ``mujoco.MjSpec`` and the hub's ``mujoco.MjsBody``.
+    """
+    spec = _new_spec(model_name)
+    hub = spec.worldbody.add_body(name=HUB_BODY)
+    hub.add_freejoint(name=HUB_JOINT)
+    hub.explicitinertial = True
+    hub.mass = mass
+    hub.ipos = ipos
+    return spec, hub

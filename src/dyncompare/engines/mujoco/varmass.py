@@ -60,7 +60,7 @@ from ...jit import JIT_ENABLED, jit
 from ...spacecraft.propulsion import VarMassSpacecraft
 from . import capi
 from .kernels import check_smooth_only
-from .spec_parts import HUB_BODY, HUB_JOINT, _new_spec, dcm_to_mujoco_quat, frame_values
+from .spec_parts import HUB_BODY, dcm_to_mujoco_quat, frame_values, free_hub_spec
 
 TANK_BODY = "tank_load"
 PENDULUM_BODY = "pendulum"
@@ -106,12 +106,7 @@ def varmass_spec(sc: VarMassSpacecraft) -> mujoco.MjSpec:
     """
     if not isinstance(sc, VarMassSpacecraft):
         raise ValueError(f"sc must be a VarMassSpacecraft, got {type(sc).__name__}")
-    spec = _new_spec("varmass")
-    hub = spec.worldbody.add_body(name=HUB_BODY)
-    hub.add_freejoint(name=HUB_JOINT)
-    hub.explicitinertial = True
-    hub.mass = sc.dry_mass
-    hub.ipos = [0.0, 0.0, 0.0]
+    spec, hub = free_hub_spec("varmass", sc.dry_mass, [0.0, 0.0, 0.0])
     # principal moments, not fullinertia: MjSpec (MuJoCo 3.11) compiles a diagonal fullinertia
     # to sorted moments with an identity iquat, e.g. diag(1200, 2000, 1900) -> (2000, 1900, 1200)
     hub.inertia = [float(x) for x in sc.dry_inertia_B]
