@@ -372,6 +372,18 @@ class BasiliskRun:
         return traj
 
 
+def _with_final(collect_one: Callable[[BasiliskRun, bool], Trajectory]) -> Callable[[BasiliskRun], Trajectory]:
+    """The :attr:`BasiliskRun.collect` of a builder: ``collect_one(run, False)`` (the recorded
+    samples) with ``.final`` set to ``collect_one(run, True)`` (the final state)."""
+
+    def collect(run: BasiliskRun) -> Trajectory:
+        traj = collect_one(run, False)
+        traj.final = collect_one(run, True)
+        return traj
+
+    return collect
+
+
 def _new_sim(grid: _Grid):
     sim = SimulationBaseClass.SimBaseClass()
     proc = sim.CreateNewProcess(_PROCESS)
@@ -684,12 +696,7 @@ def build_spacecraft(case: Case, grid: TimeGrid | None = None, *, wheel_transver
             },
         )
 
-    def collect(run: BasiliskRun) -> Trajectory:
-        traj = collect_one(run, False)
-        traj.final = collect_one(run, True)
-        return traj
-
-    return BasiliskRun(engine, sim, grid.stop_ns, h, collect,
+    return BasiliskRun(engine, sim, grid.stop_ns, h, _with_final(collect_one),
                        info={"dt_ns": grid.dt_ns, "chain_effector": CHAIN_EFFECTORS[engine] if sc.chains else None})
 
 
@@ -1012,13 +1019,8 @@ def build_mjscene(case: Case, grid: TimeGrid | None = None) -> BasiliskRun | _Is
             },
         )
 
-    def collect(run: BasiliskRun) -> Trajectory:
-        traj = collect_one(run, False)
-        traj.final = collect_one(run, True)
-        return traj
-
     return BasiliskRun(
-        "basilisk_mjscene", sim, grid.stop_ns, h, collect, info={"dt_ns": grid.dt_ns, "mjcf": xml}
+        "basilisk_mjscene", sim, grid.stop_ns, h, _with_final(collect_one), info={"dt_ns": grid.dt_ns, "mjcf": xml}
     )
 
 
@@ -1075,12 +1077,8 @@ def build_mjscene_point_mass(case: Case, grid: TimeGrid | None = None) -> Basili
             extras={"t_ns": t_ns, "basilisk_version": BASILISK_VERSION},
         )
 
-    def collect(run: BasiliskRun) -> Trajectory:
-        traj = collect_one(run, False)
-        traj.final = collect_one(run, True)
-        return traj
-
-    return BasiliskRun("basilisk_mjscene", sim, grid.stop_ns, h, collect, info={"dt_ns": grid.dt_ns, "mjcf": xml})
+    return BasiliskRun("basilisk_mjscene", sim, grid.stop_ns, h, _with_final(collect_one),
+                       info={"dt_ns": grid.dt_ns, "mjcf": xml})
 
 
 def run_mjscene_point_mass(case: Case, grid: TimeGrid | None = None) -> Trajectory:
