@@ -20,7 +20,7 @@ from ..case import Case, TimeGrid
 from ..scenarios import compare_rw_panels
 from ..scenarios.spacecraft_models import build_spacecraft, initial_state, inputs
 from ..spacecraft import Spacecraft
-from . import pareto
+from . import pareto, pareto_module
 from .pareto import Config
 
 NAME = "scenarioCompareParetoRwPanels"
@@ -87,16 +87,5 @@ STUDY = pareto.Study(
 )
 
 
-def validate_parameters(**params: Any) -> dict[str, Any]:
-    """Defaults filled in and every value checked (``ValueError`` naming the parameter)."""
-    return pareto.validate_parameters(STUDY, params)
-
-
-def run(save_json: bool = True, results_dir=None, **params: Any):
-    """Run the study (:func:`.pareto.run`)."""
-    return pareto.run(STUDY, save_json, results_dir, **params)
-
-
-def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
-    """The study's checks (:func:`.pareto.check`)."""
-    pareto.check(STUDY, summary, p)
+#: the scenario-style functions of the study (:mod:`.pareto_module`)
+validate_parameters, run, check = pareto_module.functions(STUDY)
