@@ -51,7 +51,8 @@ def _err(key: str, value: Any, expected: str) -> CaseFileError:
     return CaseFileError(f"{key} = {value!r} is invalid: expected {expected}")
 
 
-def _table(doc: dict, key: str, allowed: set[str], required: bool = True) -> dict:
+def _table(doc: dict, key: str, allowed: set[str], required: bool = True,
+           required_keys: tuple[str, ...] = ()) -> dict:
     t = doc.get(key)
     if t is None:
         if required:
@@ -59,10 +60,19 @@ def _table(doc: dict, key: str, allowed: set[str], required: bool = True) -> dic
         return {}
     if not isinstance(t, dict):
         raise _err(key, t, "a table")
+    _check_keys(key, t, allowed, required_keys)
+    return t
+
+
+def _check_keys(key: str, t: dict, allowed: set[str], required_keys: tuple[str, ...] = ()) -> None:
+    """``CaseFileError`` for the first of: keys of table ``t`` (named ``key``) outside ``allowed``
+    (all of them named), a key of ``required_keys`` missing (the first, in that order)."""
     unknown = sorted(set(t) - allowed)
     if unknown:
         raise CaseFileError(f"unknown key(s) {', '.join(f'{key}.{u}' for u in unknown)}; accepted: {', '.join(sorted(allowed))}")
-    return t
+    for req in required_keys:
+        if req not in t:
+            raise CaseFileError(f"{key}.{req} is missing")
 
 
 def _number(key: str, value: Any, *, low: float | None = None, low_open: bool = False, high: float | None = None,
@@ -115,28 +125,24 @@ def _signal(key: str, value: Any, n: int, unit: str):
     return [_number(key, value, unit=unit)] if n == 1 else list(_vector(key, value, n, unit))
 
 
-def _names(items: list, kind: str) -> list[str]:
+def _array_of_tables(doc: dict, kind: str) -> tuple[list, list[str]]:
+    """The tables ``[[<kind>s]]`` of ``doc`` (none: empty) and their names (default ``<kind><i>``, unique)."""
+    items = doc.get(f"{kind}s", [])
+    if not isinstance(items, list):
+        raise _err(f"{kind}s", items, f"an array of tables [[{kind}s]]")
     names = [str(it.get("name", f"{kind}{i}")) for i, it in enumerate(items)]
     if len(set(names)) != len(names):
         raise _err(f"{kind}s[].name", names, "unique names")
-    return names
+    return items, names
 
 
 def _wheels(doc: dict):
-    items = doc.get("wheels", [])
-    if not isinstance(items, list):
-        raise _err("wheels", items, "an array of tables [[wheels]]")
-    names = _names(items, "wheel")
+    items, names = _array_of_tables(doc, "wheel")
     wheels, speeds, torques, limits = [], [], [], []
     allowed = {"name", "axis", "js", "jt", "mass", "speed0", "torque", "torque_max"}
     for i, (w, name) in enumerate(zip(items, names)):
         k = f"wheels[{i}]"
-        unknown = sorted(set(w) - allowed)
-        if unknown:
-            raise CaseFileError(f"unknown key(s) {', '.join(f'{k}.{u}' for u in unknown)}; accepted: {', '.join(sorted(allowed))}")
-        for req in ("axis", "js", "jt"):
-            if req not in w:
-                raise CaseFileError(f"{k}.{req} is missing")
+        _check_keys(k, w, allowed, ("axis", "js", "jt"))
         axis = _vector(f"{k}.axis", w["axis"])
         if not np.any(axis):
             raise _err(f"{k}.axis", w["axis"], "a non-zero vector")
@@ -154,20 +160,12 @@ def _wheels(doc: dict):
 
 
 def _panels(doc: dict):
-    items = doc.get("panels", [])
-    if not isinstance(items, list):
-        raise _err("panels", items, "an array of tables [[panels]]")
-    names = _names(items, "panel")
+    items, names = _array_of_tables(doc, "panel")
     panels, theta, theta_dot, torques = [], [], [], []
     allowed = {"name", "mass", "inertia", "d", "k", "c", "hinge", "dcm_HB", "theta0_deg", "theta_dot0", "torque"}
     for i, (p, name) in enumerate(zip(items, names)):
         k = f"panels[{i}]"
-        unknown = sorted(set(p) - allowed)
-        if unknown:
-            raise CaseFileError(f"unknown key(s) {', '.join(f'{k}.{u}' for u in unknown)}; accepted: {', '.join(sorted(allowed))}")
-        for req in ("mass", "inertia", "d", "k", "hinge"):
-            if req not in p:
-                raise CaseFileError(f"{k}.{req} is missing")
+        _check_keys(k, p, allowed, ("mass", "inertia", "d", "k", "hinge"))
         dcm = np.eye(3) if "dcm_HB" not in p else np.array(
             [_vector(f"{k}.dcm_HB[{j}]", row) for j, row in enumerate(p["dcm_HB"])]) if isinstance(p["dcm_HB"], list) \
             and len(p["dcm_HB"]) == 3 else None
@@ -214,10 +212,7 @@ def case_from_dict(doc: dict, source: str = "case file") -> Case:
     if unknown:
         raise CaseFileError(f"unknown key(s) {', '.join(unknown)} in {source}; accepted: {', '.join(sorted(_TABLES))}")
     name = str(doc.get("name", Path(source).stem))
-    grid_t = _table(doc, "grid", {"dt", "tf", "record_dt"})
-    for req in ("dt", "tf"):
-        if req not in grid_t:
-            raise CaseFileError(f"grid.{req} is missing")
+    grid_t = _table(doc, "grid", {"dt", "tf", "record_dt"}, required_keys=("dt", "tf"))
     dt = _number("grid.dt", grid_t["dt"], low=0.0, low_open=True, unit="s")
     tf = _number("grid.tf", grid_t["tf"], low=0.0, low_open=True, unit="s")
     record_dt = _number("grid.record_dt", grid_t.get("record_dt", dt), low=0.0, low_open=True, unit="s")
@@ -246,10 +241,8 @@ def case_from_dict(doc: dict, source: str = "case file") -> Case:
         v0 = _vector("initial.v_CN_N", init.get("v_CN_N", [0.0, 0.0, 0.0]), 3, "m/s")
         if mu > 0 and not np.any(r0):
             raise _err("initial.r_CN_N", init.get("r_CN_N"), "a position away from the gravitating origin [m]")
-    hub_t = _table(doc, "hub", {"mass", "inertia", "r_BcB_B", "inertia_includes_wheels"})
-    for req in ("mass", "inertia"):
-        if req not in hub_t:
-            raise CaseFileError(f"hub.{req} is missing")
+    hub_t = _table(doc, "hub", {"mass", "inertia", "r_BcB_B", "inertia_includes_wheels"},
+                   required_keys=("mass", "inertia"))
     wheels, speeds, w_torques, limits = _wheels(doc)
     panels, theta, theta_dot, h_torques = _panels(doc)
     includes = hub_t.get("inertia_includes_wheels", False)
