@@ -719,6 +719,24 @@ def test_findings_read_basilisk_from_the_validation_results(book_ext, tmp_path):
     assert compact["basilisk"] == "not run" and compact["documented"] == "3.10e-5"
 
 
+def test_findings_take_the_largest_over_a_scenarios_sizes(book_ext, tmp_path):
+    """FlexPanels is validated per N (its N = 32 case over a shorter window): the landing
+    page's Basilisk cell is the largest over those cases, naming the shortened one."""
+    flex = [{"scenario": "scenarioCompareFlexPanels", "regime": f"N={n}", "overrides": ov,
+             "cross_engine_basilisk": {"attitude_rad": a}} for n, a, ov in
+            ((1, 2.0e-13, {}), (16, 7.5e-13, {}), (32, 3.0e-13, {"window_s": 1.0}))]
+    (tmp_path / "validationBasilisk.json").write_text(json.dumps({"full_horizon": {"cases": flex}}))
+    (tmp_path / "scenarioCompareFlexPanels.json").write_text(json.dumps({"cross_engine_attitude_max_rad": 9e-13}))
+    rows = book_ext.findings_rows(tmp_path, list(SCENARIOS.values()))
+    row = next(r for r in rows if r["scenario"] == "scenarioCompareFlexPanels")
+    assert row["basilisk"] == "7.50e-13 (largest of 3 cases; N=32 over 1 s)", row["basilisk"]
+    flex[1]["cross_engine_basilisk"] = {}  # a case without the value: not a partial maximum
+    (tmp_path / "validationBasilisk.json").write_text(json.dumps({"full_horizon": {"cases": flex}}))
+    row = next(r for r in book_ext.findings_rows(tmp_path, list(SCENARIOS.values()))
+               if r["scenario"] == "scenarioCompareFlexPanels")
+    assert row["basilisk"] == "not run"
+
+
 def test_documented_figures_come_from_the_library(book_ext):
     from dyncompare.reference.basilisk_scenarios import BASILISK_REFERENCE_FIGURES
 

@@ -240,6 +240,20 @@ def _validation_case(cases: list[dict] | None, scenario: str, regime: str | None
     return None
 
 
+def _largest_over_cases(cases: list[dict] | None, scenario: str, path: tuple[str, ...]) -> str | None:
+    """Basilisk's value of a headline over a scenario's several cases (one per size, e.g.
+    FlexPanels' N): the largest, and the cases run over a shorter window than the
+    scenario's named beside it; None when a case lacks the value."""
+    sub = [c for c in cases or () if c.get("scenario") == scenario and c.get("regime") is not None]
+    values = [_dig(c, path) for c in sub]
+    if not sub or not all(isinstance(v, (int, float)) for v in values):
+        return None
+    short = [f"{c['regime']} over {c['overrides']['window_s']:g} s" for c in sub
+             if isinstance(c.get("overrides"), dict) and "window_s" in c["overrides"]]
+    note = f" (largest of {len(sub)} cases" + (f"; {', '.join(short)})" if short else ")")
+    return format_value(max(values)) + note
+
+
 def findings_rows(results_dir: Path, scenarios, documented: dict | None = None) -> list[dict]:
     """The headline results (:data:`HEADLINES`) of the registered ``scenarios``: ours from
     ``<scenario>.json``, Basilisk's from ``validationBasilisk.json`` (same build), the
@@ -274,6 +288,8 @@ def findings_rows(results_dir: Path, scenarios, documented: dict | None = None) 
             case = _validation_case(cases, scenario, regime)
             value = _dig(case, basilisk_path) if case is not None else None
         basilisk = format_value(value) if isinstance(value, (int, float)) else NOT_RUN
+        if basilisk == NOT_RUN and regime is None and basilisk_path[0] != VALIDATION_ROOT:
+            basilisk = _largest_over_cases(cases, scenario, basilisk_path) or NOT_RUN
         fig = documented.get(scenario, {})
         fig = fig.get(regime, {}) if regime else fig
         doc = fig.get(doc_key) if isinstance(fig, dict) else None
