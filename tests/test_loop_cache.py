@@ -111,3 +111,26 @@ def test_no_cache_folder_falls_back(monkeypatch):
     assert loop_cache.cached_loop(fixed._fixed_loop, RK4, RK4.weights()[:1], True, kernel.rhs, fixed.no_input,
                                   kernel.post_step) is None
     loop_cache._cached.cache_clear()
+
+
+def test_threads_loading_one_new_loop_at_once_get_the_same_function(monkeypatch, tmp_path):
+    """The studies' thread workers may ask for the same generated loop at the same moment:
+    each gets the one loaded module's ``run`` (no thread sees a module another is still
+    executing)."""
+    from concurrent.futures import ThreadPoolExecutor  # noqa: PLC0415
+
+    from dyncompare.engines.bsm import kernel  # noqa: PLC0415
+    from dyncompare.integrator.tableau import RK4  # noqa: PLC0415
+
+    monkeypatch.setattr(loop_cache, "cache_dir", lambda: tmp_path)
+    loop_cache._cached.cache_clear()
+    weights = RK4.weights()[:1] * (1.0 + 2.0**-40)  # a loop no earlier test generated (its own module)
+    ask = lambda _: loop_cache.cached_loop(fixed._fixed_loop, RK4, weights, True, kernel.rhs, fixed.no_input,  # noqa: E731
+                                           kernel.post_step)
+    try:
+        with ThreadPoolExecutor(max_workers=8) as pool:
+            runs = list(pool.map(ask, range(8)))
+    finally:
+        loop_cache._cached.cache_clear()
+    assert runs[0] is not None and all(r is runs[0] for r in runs)
+    assert len(list(tmp_path.glob("dyncompare_loop_*.py"))) == 1

@@ -33,6 +33,7 @@ import os
 import sys
 import tempfile
 import textwrap
+import threading
 from functools import lru_cache
 from pathlib import Path
 
@@ -148,6 +149,11 @@ def _load(text: str, folder: Path):
     return module
 
 
+#: one thread at a time writes, imports and compiles a generated module: a second thread
+#: must not find a module in ``sys.modules`` that the first is still executing
+_LOAD_LOCK = threading.RLock()
+
+
 @lru_cache(maxsize=None)
 def _cached(loop, a: bytes, a_shape: tuple, c: bytes, weights: bytes, w_shape: tuple, in_place: bool, rhs,
             pre_step, post_step):
@@ -156,7 +162,10 @@ def _cached(loop, a: bytes, a_shape: tuple, c: bytes, weights: bytes, w_shape: t
         return None
     arrays = (np.frombuffer(a).reshape(a_shape), np.frombuffer(c), np.frombuffer(weights).reshape(w_shape))
     text = _module_text(loop, *arrays, in_place, rhs, pre_step, post_step)
-    return None if text is None else _load(text, folder).run
+    if text is None:
+        return None
+    with _LOAD_LOCK:
+        return _load(text, folder).run
 
 
 def cached_loop(loop, tableau, weights: np.ndarray, in_place: bool, rhs, pre_step, post_step):
