@@ -174,24 +174,27 @@ class Engine(ABC):
         post_step(y0, args)  # the zero-length step at t = 0 (shadow switch / normalization)
         case = self.case
         tableau = scheme(case.integrator)
-        start = time.perf_counter()
+        names = self.state_names()  # for an error message; setup, outside the timed loop
         counts = None
         if tableau.b_hat is None:
             extra = {} if pre_step is None else {"pre_step": pre_step}
+            start = time.perf_counter()
             t_s, states, final, switches = propagate_fixed_step(
                 rhs, post_step, y0, h, n_steps, grid.record_every, args, compiled=compiled,
-                state_names=self.state_names(), engine=self.name, scheme=tableau, **extra,
+                state_names=names, engine=self.name, scheme=tableau, **extra,
             )
         else:
             groups = self.norm_groups() if case.error_norm == "basilisk" else Engine.norm_groups(self)
             off = self.relative_tolerance_off()
             if off is not None:
                 off = np.array([bool(np.all(off[lo:hi])) for lo, hi in zip(groups[:-1], groups[1:])])
+            project = self.projects_trial_steps()
+            start = time.perf_counter()
             t_s, states, final, switches, counts = propagate_adaptive(
                 tableau, rhs, pre_step, post_step, y0, h, n_steps, grid.record_every, args, rel_tol=case.tol,
                 abs_tol=case.tol, norm_groups=groups, relative_off=off,
-                project_trials=self.projects_trial_steps(), extrapolate=case.extrapolate, compiled=compiled,
-                state_names=self.state_names(), engine=self.name,
+                project_trials=project, extrapolate=case.extrapolate, compiled=compiled,
+                state_names=names, engine=self.name,
             )
         runtime = time.perf_counter() - start
         traj = self.outputs(t_s, states, switches)
