@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from dyncompare.scenarios import compare_orbit_multibody as mb, compare_torque as tq
+from dyncompare.scenarios import compare_orbit_multibody_floor as mbf
 from dyncompare.scenarios import compare_torque_experiments as tqx
 from dyncompare.scenarios.common import CheckFailed
 from dyncompare.scenarios.floors import MAX_DRAWS, ULP_DIRECTIONS, dt_exponent, ensemble_stats, log_median_standard_error
@@ -129,7 +130,7 @@ def test_multibody_ensemble_is_reproducible(short_multibody):
         assert a[key] == b[key], key
     ens = a["compact_floor_ensemble"]
     assert ens["n"] == 4 and len(set(ens["values"])) == 4
-    assert ens["horizon_s"] == pytest.approx(mb.experiments.ensemble_horizon(p) + 0.0)
+    assert ens["horizon_s"] == pytest.approx(mbf.ensemble_horizon(p) + 0.0)
     assert ens["bsm_ulp_sensitivity_rad"]["max"] < 1e-12  # the BSM is well conditioned
 
 

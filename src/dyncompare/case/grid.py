@@ -128,3 +128,11 @@ class TimeGrid:
     def every_step(self) -> "TimeGrid":
         """The same steps with every step recorded."""
         return TimeGrid(self.dt, self.n_steps, 1, self.horizon_name, self.record_name)
+
+    def finer(self, samples_per_record: int) -> "TimeGrid":
+        """The same steps recorded every ``d`` steps, ``d`` the largest divisor of
+        :attr:`record_every` that is at most ``record_every / samples_per_record`` (at least
+        1), so that the finer samples contain the samples of this grid."""
+        target = max(1, self.record_every // samples_per_record)
+        every = max(d for d in range(1, target + 1) if self.record_every % d == 0)
+        return TimeGrid(self.dt, self.n_steps, every, self.horizon_name, self.record_name)

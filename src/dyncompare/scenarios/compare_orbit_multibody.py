@@ -6,7 +6,7 @@ difference: BSM applies gravity once at the system CoM (no gravity-gradient torq
 MuJoCo applies it at every body's own CoM. The experiments that prove the cause and give
 the floor its statistics are :mod:`.compare_orbit_multibody_experiments`; the notebook
 parameters ``mujoco_gravity``, ``bsm_gravity_gradient`` and ``mujoco_frame`` set the
-engine options of the two regimes themselves.
+engine options of the two regimes themselves (:func:`.compare_orbit_multibody_gravity.options`).
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from .. import metrics
 from ..case import Case, TimeGrid, as_gravity
 from . import common
 from . import compare_orbit_multibody_experiments as experiments
+from . import compare_orbit_multibody_gravity as gravity
 from ..gravity_torque import case_rate_estimate
 from .common import final_states, initial_orbit_state, kepler_errors, kepler_truth, orbit_elements, orbit_period, require
 from .compare_orbit_multibody_experiments import check_experiments, experiment_cases  # noqa: F401  (the scenario API)
@@ -35,7 +36,7 @@ PARAMETERS: list[Param] = (
     common_parameters(dt=0.1, record_dt=60.0)
     + [Param("n_orbits", 1.0, "-", "horizon in orbit periods", low=0.0, low_open=True)]
     + SPACECRAFT_PARAMETERS
-    + experiments.OPTION_PARAMETERS
+    + experiments.PARAMETERS
 )
 
 
@@ -61,7 +62,7 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
     for regime in REGIMES:
         sc = build_spacecraft(p, regime == "extended")
         out[regime] = Case(sc, initial_state(p, sc, r0, v0), grid, as_gravity(p["mu"]), inputs(p, sc), name=regime,
-                           options=experiments.options(p))
+                           options=gravity.options(p))
     return out
 
 
@@ -95,7 +96,7 @@ def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, A
                   for r in REGIMES}
     figs = plot_results(with_truth)
     if experiments.has_experiments(trajectories):
-        figs.update(plot_gravity_experiment(experiments.combination_runs(p, trajectories), summary))
+        figs.update(plot_gravity_experiment(gravity.combination_runs(p, trajectories), summary))
     return figs
 
 
