@@ -14,7 +14,8 @@ from dyncompare.engines import Trajectory
 from dyncompare.sampling import on_samples, samples_per
 
 
-@pytest.mark.parametrize("every, per_record, expected", [(600, 60, 10), (600, 7, 75), (7, 3, 1), (5, 60, 1), (1, 60, 1)])
+@pytest.mark.parametrize("every, per_record, expected",
+                         [(600, 60, 10), (600, 7, 75), (7, 3, 1), (5, 60, 1), (1, 60, 1)])
 def test_finer_grid_divides_the_main_sampling(every, per_record, expected):
     grid = TimeGrid(0.1, 6000, every, horizon_name="n_orbits")
     fine = grid.finer(per_record)
