@@ -125,8 +125,13 @@ def run_tasks(run_task: Callable[[Spec], dict[str, Any]], specs: list[Spec], n_w
     cluster = None
     if scheduler is None:
         with dask.config.set({"distributed.scheduler.work-stealing": False}):
+            # threads: a worker's heartbeat can time out while numba compiles a loop with the
+            # GIL held (the workers share this process's event loop); distributed logs that as
+            # an ERROR into the notebook although the worker carries on and its tasks complete.
+            # A task that really fails reaches us as its future's exception, not as a log line.
             cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=processes,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
+                                   dashboard_address=None,
+                                   silence_logs=logging.ERROR if processes else logging.CRITICAL)
         client = Client(cluster)
     else:
         client = Client(scheduler)
