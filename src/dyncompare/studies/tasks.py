@@ -121,6 +121,18 @@ def run_tasks(run_task: Callable[[Spec], dict[str, Any]], specs: list[Spec], n_w
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise ImportError(f"the {what}'s workers need dask.distributed: pip install 'dask[distributed]' "
                           "(or n_workers=0 to run in this process)") from exc
+    quiet = logging.getLogger("distributed")
+    level = quiet.level
+    quiet.setLevel(logging.CRITICAL)  # until the cluster is gone (its teardown heartbeats too)
+    try:
+        return _run_on_cluster(run_task, specs, n_workers, scheduler, callback, assign, key_of, processes, Client,
+                               LocalCluster, as_completed, dask)
+    finally:
+        quiet.setLevel(level)
+
+
+def _run_on_cluster(run_task, specs, n_workers, scheduler, callback, assign, key_of, processes, Client, LocalCluster,
+                    as_completed, dask) -> dict[str, Any]:
     start = time.perf_counter()
     cluster = None
     if scheduler is None:
@@ -130,8 +142,7 @@ def run_tasks(run_task: Callable[[Spec], dict[str, Any]], specs: list[Spec], n_w
             # an ERROR into the notebook although the worker carries on and its tasks complete.
             # A task that really fails reaches us as its future's exception, not as a log line.
             cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=processes,
-                                   dashboard_address=None,
-                                   silence_logs=logging.ERROR if processes else logging.CRITICAL)
+                                   dashboard_address=None, silence_logs=logging.CRITICAL)
         client = Client(cluster)
     else:
         client = Client(scheduler)
