@@ -140,7 +140,7 @@ endif
 # nbval (lax: a cell fails only on an error or a failed assert). pyproject's
 # norecursedirs keeps book/generated and _build (executed copies) out.
 test: $(BOOK_ENV)
-	$(PY) -m pytest --nbval-lax --nbval-current-env tests notebooks
+	$(PY) -m pytest --nbval-lax --nbval-current-env --durations=30 tests notebooks
 
 test-unit: venv
 	$(PY) -m pytest tests

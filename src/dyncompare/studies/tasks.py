@@ -116,8 +116,7 @@ def run_tasks(run_task: Callable[[Spec], dict[str, Any]], specs: list[Spec], n_w
         return {"wall_s": time.perf_counter() - start, "startup_s": 0.0, "teardown_s": 0.0, "workers": 0,
                 "mode": "in_process"}
     try:
-        import dask  # noqa: PLC0415
-        from distributed import Client, LocalCluster, as_completed  # noqa: PLC0415
+        import distributed  # noqa: F401, PLC0415
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise ImportError(f"the {what}'s workers need dask.distributed: pip install 'dask[distributed]' "
                           "(or n_workers=0 to run in this process)") from exc
@@ -125,14 +124,16 @@ def run_tasks(run_task: Callable[[Spec], dict[str, Any]], specs: list[Spec], n_w
     level = quiet.level
     quiet.setLevel(logging.CRITICAL)  # until the cluster is gone (its teardown heartbeats too)
     try:
-        return _run_on_cluster(run_task, specs, n_workers, scheduler, callback, assign, key_of, processes, Client,
-                               LocalCluster, as_completed, dask)
+        return _run_on_cluster(run_task, specs, n_workers, scheduler, callback, assign, key_of, processes)
     finally:
         quiet.setLevel(level)
 
 
-def _run_on_cluster(run_task, specs, n_workers, scheduler, callback, assign, key_of, processes, Client, LocalCluster,
-                    as_completed, dask) -> dict[str, Any]:
+def _run_on_cluster(run_task, specs, n_workers, scheduler, callback, assign, key_of, processes) -> dict[str, Any]:
+    """:func:`run_tasks` on a dask cluster (its arguments; distributed's log already quiet)."""
+    import dask  # noqa: PLC0415
+    from distributed import Client, LocalCluster, as_completed  # noqa: PLC0415
+
     start = time.perf_counter()
     cluster = None
     if scheduler is None:

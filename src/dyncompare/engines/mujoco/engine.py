@@ -126,10 +126,17 @@ class _MujocoEngine(Engine):
         self._lock = threading.Lock()
         #: per thread, the scratch ``mjData`` of :meth:`outputs` and :meth:`initial_com_B`
         self._scratch = threading.local()
+        self._state_names: list[str] | None = None
 
     def state_names(self) -> list[str]:
         """``<joint>.<coordinate>`` for every ``qpos`` then every ``qvel`` entry (then
-        ``frame.r_ON_N[i]``, ``frame.v_ON_N[i]`` in the ``com_relative`` frame)."""
+        ``frame.r_ON_N[i]``, ``frame.v_ON_N[i]`` in the ``com_relative`` frame). Built once
+        per engine (1.2 ms at N = 32 through the bindings); each call returns a new list."""
+        if self._state_names is None:
+            self._state_names = self._build_state_names()
+        return list(self._state_names)
+
+    def _build_state_names(self) -> list[str]:
         m = self.model
         names_q, names_v = [], []
         for j in range(m.njnt):
