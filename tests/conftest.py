@@ -97,6 +97,7 @@ BY_MODULE = {
     "test_kernel_codegen": "engine",
     "test_loop_cache": "engine",
     "test_workspace": "engine",
+    "test_parallel_capacity": "engine",
     "test_varmass_bsm": "physics",
     "test_varmass_mujoco": "physics",
     "test_pareto": "physics",

@@ -1,0 +1,88 @@
+"""How much faster this machine runs ``n`` compute-bound threads than one: the ceiling of a
+study's speedup with ``n`` workers.
+
+Two vCPUs of a shared or hyper-threaded machine are often not two independent cores: two
+busy threads each run slower than one alone. A study that re-runs its sweep on one and on
+two workers (``compare_workers``) reports its speedup beside this ceiling, measured the
+same way the workers run: one compiled loop that releases the GIL (as the integrator loops
+do), alone and then ``n`` copies at once in ``n`` threads of this process.
+"""
+
+from __future__ import annotations
+
+import statistics
+import threading
+import time
+from typing import Any
+
+from .jit import JIT_ENABLED, jit
+
+
+@jit(nrt=False, nogil=True)
+def _busy_loop(n_iter: int) -> float:
+    """A compute-bound floating-point recurrence of ``n_iter`` steps (no memory traffic),
+    like a small integrator loop: a damped rotation, its result returned so that nothing
+    is optimized away."""
+    x, y = 1.0, 0.0
+    c, s = 0.99999, 0.004472113
+    for _ in range(n_iter):
+        x, y = c * x - s * y + 1e-9, s * x + c * y
+    return x + y
+
+
+def _run_together(n_threads: int, n_iter: int) -> float:
+    """Wall time [s] of ``n_threads`` copies of the loop started together."""
+    barrier = threading.Barrier(n_threads + 1)
+
+    def work() -> None:
+        barrier.wait()
+        _busy_loop(n_iter)
+
+    threads = [threading.Thread(target=work) for _ in range(n_threads)]
+    for t in threads:
+        t.start()
+    barrier.wait()
+    start = time.perf_counter()
+    for t in threads:
+        t.join()
+    return time.perf_counter() - start
+
+
+def measure(n_threads: int = 2, seconds: float = 0.25, trials: int = 3) -> dict[str, Any]:
+    """The speedup ``n_threads`` threads give over one on this machine, now.
+
+    Parameters
+    ----------
+    n_threads : int
+        Threads run at once (a study's largest worker count), >= 2.
+    seconds : float
+        Target duration [s] of one copy of the loop alone (calibrated once).
+    trials : int
+        Alternating trials of one copy alone and ``n_threads`` at once; medians reported.
+
+    Returns
+    -------
+    dict
+        ``n_threads``, ``single_s`` (one copy alone), ``together_s`` (all at once, wall),
+        ``speedup`` = ``n_threads * single_s / together_s`` (``n_threads`` on a machine of
+        independent cores, 1 when nothing runs in parallel), ``measured`` (False, with
+        ``reason``, when the loop cannot release the GIL: numba disabled).
+    """
+    if int(n_threads) != n_threads or n_threads < 2:
+        raise ValueError(f"parameter 'n_threads' = {n_threads!r} is invalid: expected an integer >= 2")
+    if not seconds > 0.0:
+        raise ValueError(f"parameter 'seconds' = {seconds!r} is invalid: expected a duration > 0 s")
+    if not JIT_ENABLED:
+        return {"n_threads": int(n_threads), "measured": False,
+                "reason": "numba is disabled: the loop holds the GIL, threads cannot run it in parallel"}
+    _busy_loop(1000)  # compile
+    start = time.perf_counter()
+    _busy_loop(1_000_000)
+    n_iter = max(1_000_000, int(1_000_000 * seconds / max(time.perf_counter() - start, 1e-9)))
+    single, together = [], []
+    for _ in range(trials):
+        single.append(_run_together(1, n_iter))
+        together.append(_run_together(int(n_threads), n_iter))
+    t1, tn = statistics.median(single), statistics.median(together)
+    return {"n_threads": int(n_threads), "measured": True, "single_s": t1, "together_s": tn,
+            "speedup": n_threads * t1 / tn, "iterations": n_iter}

@@ -1,0 +1,66 @@
+"""The machine's parallel ceiling beside a study's speedup (dyncompare.parallel_capacity)."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import pytest
+
+from dyncompare import parallel_capacity as pc
+from dyncompare.jit import JIT_ENABLED
+from dyncompare.studies import pareto
+from dyncompare.studies.pareto_figures import capacity_note
+
+needs_jit = pytest.mark.skipif(not JIT_ENABLED, reason="numba disabled (DYNCOMPARE_DISABLE_JIT=1): the loop holds the GIL")
+
+
+@needs_jit
+def test_loop_releases_the_gil():
+    """While a thread runs the loop, this thread keeps running: no gap in its progress near
+    the loop's duration (a loop that held the GIL would stop this one for all of it)."""
+    pc._busy_loop(1000)
+    start = time.perf_counter()
+    pc._busy_loop(2_000_000)
+    n_iter = int(2_000_000 * 0.3 / (time.perf_counter() - start))
+    worker = threading.Thread(target=pc._busy_loop, args=(n_iter,))
+    t_start = last = time.perf_counter()  # a loop holding the GIL may stall start() itself
+    gap = 0.0
+    worker.start()
+    while worker.is_alive():
+        now = time.perf_counter()
+        gap, last = max(gap, now - last), now
+    duration = time.perf_counter() - t_start
+    assert duration > 0.1
+    assert gap < 0.5 * duration, f"main thread stalled {gap:.3f} s of {duration:.3f} s: the loop holds the GIL"
+
+
+@needs_jit
+def test_measure_reports_a_speedup_within_what_threads_can_give():
+    c = pc.measure(2, seconds=0.05, trials=1)
+    assert c["measured"] and c["n_threads"] == 2
+    assert c["single_s"] > 0.0 and c["together_s"] > 0.0
+    assert c["speedup"] == pytest.approx(2 * c["single_s"] / c["together_s"])
+    assert 0.4 < c["speedup"] < 2.3
+
+
+@pytest.mark.parametrize("kw, name", [({"n_threads": 1}, "n_threads"), ({"n_threads": 2.5}, "n_threads"),
+                                      ({"seconds": 0.0}, "seconds"), ({"seconds": float("nan")}, "seconds")])
+def test_measure_refuses_bad_input(kw, name):
+    with pytest.raises(ValueError, match=f"'{name}'"):
+        pc.measure(**kw)
+
+
+def test_study_capacity_needs_a_one_worker_rerun(monkeypatch):
+    monkeypatch.setattr(pc, "measure", lambda n: {"n_threads": n, "measured": True, "single_s": 1.0,
+                                                  "together_s": 1.6, "speedup": 1.25})
+    assert pareto._capacity({"2": {"sweep_wall_s": 10.0}}) is None
+    assert pareto._capacity({"in_process": {"sweep_wall_s": 10.0}, "1": {"sweep_wall_s": 10.0}}) is None
+    c = pareto._capacity({"2": {"sweep_wall_s": 8.0}, "1": {"sweep_wall_s": 10.0}})
+    assert c["sweep_speedup"] == pytest.approx(1.25)
+    assert c["sweep_speedup_of_ceiling"] == pytest.approx(1.0)
+    note = capacity_note({"by_workers_capacity": c})
+    assert "1.25x as fast on 2 workers" in note and "100 %" in note
+    assert capacity_note({}) == ""
+    unmeasured = {"n_threads": 2, "measured": False, "reason": "numba is disabled", "sweep_speedup": 1.0}
+    assert "not measured: numba is disabled" in capacity_note({"by_workers_capacity": unmeasured})
