@@ -9,8 +9,6 @@ import pytest
 
 from dyncompare import parallel_capacity as pc
 from dyncompare.jit import JIT_ENABLED
-from dyncompare.studies import pareto
-from dyncompare.studies.pareto_figures import capacity_note
 
 needs_jit = pytest.mark.skipif(not JIT_ENABLED, reason="numba disabled (DYNCOMPARE_DISABLE_JIT=1): the loop holds the GIL")
 
@@ -51,16 +49,16 @@ def test_measure_refuses_bad_input(kw, name):
         pc.measure(**kw)
 
 
-def test_study_capacity_needs_a_one_worker_rerun(monkeypatch):
+def test_sweep_capacity_needs_a_one_worker_rerun(monkeypatch):
     monkeypatch.setattr(pc, "measure", lambda n: {"n_threads": n, "measured": True, "single_s": 1.0,
                                                   "together_s": 1.6, "speedup": 1.25})
-    assert pareto._capacity({"2": {"sweep_wall_s": 10.0}}) is None
-    assert pareto._capacity({"in_process": {"sweep_wall_s": 10.0}, "1": {"sweep_wall_s": 10.0}}) is None
-    c = pareto._capacity({"2": {"sweep_wall_s": 8.0}, "1": {"sweep_wall_s": 10.0}})
+    assert pc.beside_sweep({"2": 10.0}) is None
+    assert pc.beside_sweep({"in_process": 10.0, "1": 10.0}) is None
+    c = pc.beside_sweep({"2": 8.0, "1": 10.0})
     assert c["sweep_speedup"] == pytest.approx(1.25)
     assert c["sweep_speedup_of_ceiling"] == pytest.approx(1.0)
-    note = capacity_note({"by_workers_capacity": c})
+    note = pc.describe(c)
     assert "1.25x as fast on 2 workers" in note and "100 %" in note
-    assert capacity_note({}) == ""
+    assert pc.describe(None) == ""
     unmeasured = {"n_threads": 2, "measured": False, "reason": "numba is disabled", "sweep_speedup": 1.0}
-    assert "not measured: numba is disabled" in capacity_note({"by_workers_capacity": unmeasured})
+    assert "not measured: numba is disabled" in pc.describe(unmeasured)

@@ -86,3 +86,33 @@ def measure(n_threads: int = 2, seconds: float = 0.25, trials: int = 3) -> dict[
     t1, tn = statistics.median(single), statistics.median(together)
     return {"n_threads": int(n_threads), "measured": True, "single_s": t1, "together_s": tn,
             "speedup": n_threads * t1 / tn, "iterations": n_iter}
+
+
+def beside_sweep(wall_by_workers: dict[str, float]) -> dict[str, Any] | None:
+    """A sweep timed on one worker and on ``n > 1`` (``{"1": wall_s, "2": wall_s, ...}``;
+    other keys, such as ``"in_process"``, ignored): its speedup from one to ``n`` workers
+    beside the machine's ceiling for ``n`` (:func:`measure`, run now: call it right after
+    the sweeps). None without both timings."""
+    sizes = sorted(int(k) for k in wall_by_workers if k.isdigit())
+    if 1 not in sizes or sizes[-1] < 2:
+        return None
+    n = sizes[-1]
+    out = measure(n)
+    out["sweep_speedup"] = wall_by_workers["1"] / wall_by_workers[str(n)]
+    if out["measured"]:
+        out["sweep_speedup_of_ceiling"] = out["sweep_speedup"] / out["speedup"]
+    return out
+
+
+def describe(c: dict[str, Any] | None) -> str:
+    """A sentence for the book: the sweep's speedup beside the ceiling (empty for None)."""
+    if c is None:
+        return ""
+    n = c["n_threads"]
+    line = f"The sweep ran {c['sweep_speedup']:.2f}x as fast on {n} workers as on one. "
+    if not c["measured"]:
+        return line + f"The machine's ceiling was not measured: {c['reason']}."
+    return line + (f"On this machine, at the time of the study, {n} copies of one compiled loop run at once in {n} "
+                   f"threads finished {c['speedup']:.2f}x as fast as one alone ({c['single_s']:.3f} s alone, "
+                   f"{c['together_s']:.3f} s together): that is the most {n} workers can give here, and the sweep "
+                   f"reached {100 * c['sweep_speedup_of_ceiling']:.0f} % of it.")

@@ -57,7 +57,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .. import metrics
+from .. import metrics, parallel_capacity
 from ..case import Case
 from ..engines import PlannedRun
 from ..integrator import SCHEMES, scheme as tableau_of
@@ -1031,7 +1031,7 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
             by_workers[str(n)] = _timing_entry(oinfo)
             same = _same_states(results, other)
             identical = same if identical is None else identical and same
-    capacity = _capacity(by_workers)
+    capacity = parallel_capacity.beside_sweep({k: v["sweep_wall_s"] for k, v in by_workers.items()})
     t_compare = time.perf_counter()
     bsk_results = bsk_info = None
     bsk_reason = None if p["include_basilisk"] else "include_basilisk = False"
@@ -1093,24 +1093,6 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
         rs.add_json(f"{study.name}.json", summary)
         result.files = rs.commit()
     return result
-
-
-def _capacity(by_workers: dict[str, dict[str, Any]]) -> dict[str, Any] | None:
-    """With the sweep timed on one worker and on ``n > 1``: the sweep's speedup from one to
-    ``n`` workers beside the machine's own ceiling (:func:`dyncompare.parallel_capacity.measure`,
-    ``n`` compiled loops at once in ``n`` threads against one alone), measured right after
-    the sweeps; None otherwise."""
-    sizes = sorted(int(k) for k in by_workers if k.isdigit())
-    if 1 not in sizes or sizes[-1] < 2:
-        return None
-    from .. import parallel_capacity  # noqa: PLC0415
-
-    n = sizes[-1]
-    out = parallel_capacity.measure(n)
-    out["sweep_speedup"] = by_workers["1"]["sweep_wall_s"] / by_workers[str(n)]["sweep_wall_s"]
-    if out["measured"]:
-        out["sweep_speedup_of_ceiling"] = out["sweep_speedup"] / out["speedup"]
-    return out
 
 
 def _timing_entry(info: dict[str, Any]) -> dict[str, Any]:

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import parallel_capacity
 from ..plotting import LABELS, new_figure, project_style, semilogy_floor
 
 #: colour and marker per scheme (colour-blind safe, Paul Tol's bright scheme)
@@ -383,23 +384,8 @@ def harness_table(summary: dict[str, Any]) -> str:
              for k, v in summary["by_workers"].items()]
     text += "\n" + markdown_table(["workers", "sweep wall [s]", "cluster start-up [s]", "compile, summed [s]",
                                     "its CPU time [s]", "propagation, summed [s]", "its CPU time [s]"], wrows)
-    return text + capacity_note(summary)
-
-
-def capacity_note(summary: dict[str, Any]) -> str:
-    """The sweep's speedup from one worker to ``n`` beside what ``n`` threads can give on
-    this machine (``by_workers_capacity``); empty without a one-worker re-run."""
-    c = summary.get("by_workers_capacity")
-    if c is None:
-        return ""
-    n = c["n_threads"]
-    line = f"\n\nThe sweep ran {c['sweep_speedup']:.2f}x as fast on {n} workers as on one. "
-    if not c["measured"]:
-        return line + f"The machine's ceiling was not measured: {c['reason']}."
-    return line + (f"On this machine, at the time of the study, {n} copies of one compiled loop run at once in {n} "
-                   f"threads finished {c['speedup']:.2f}x as fast as one alone ({c['single_s']:.3f} s alone, "
-                   f"{c['together_s']:.3f} s together): that is the most {n} workers can give here, and the sweep "
-                   f"reached {100 * c['sweep_speedup_of_ceiling']:.0f} % of it.")
+    note = parallel_capacity.describe(summary.get("by_workers_capacity"))
+    return text + ("\n\n" + note if note else "")
 
 
 BASILISK_SHORT = {"basilisk_bsm": "Basilisk spacecraft", "basilisk_mjscene": "Basilisk MJScene"}

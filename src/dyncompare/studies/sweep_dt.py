@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import metrics
+from .. import metrics, parallel_capacity
 from ..case import Case
 from ..engines import PlannedRun
 from ..io import atomic_write_text, json_text, write_csv_rows
@@ -678,6 +678,9 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
     summary["cluster_startup_s_by_workers"] = startup
     summary["task_compute_s_by_workers"] = compute
     summary["errors_identical_across_worker_counts"] = deterministic
+    capacity = parallel_capacity.beside_sweep(wall)
+    if capacity is not None:
+        summary["wall_time_capacity"] = capacity
     if note:
         summary["wall_time_note"] = note
     summary["case_folders"] = [f"{CASES_DIR}/{f}" for f in info["folders"]]
