@@ -134,3 +134,28 @@ def test_threads_loading_one_new_loop_at_once_get_the_same_function(monkeypatch,
         loop_cache._cached.cache_clear()
     assert runs[0] is not None and all(r is runs[0] for r in runs)
     assert len(list(tmp_path.glob("dyncompare_loop_*.py"))) == 1
+
+
+def test_module_text_is_generated_under_the_load_lock(monkeypatch, tmp_path):
+    """Generating a loop's module parses source with ``ast``, which CPython 3.11 does not
+    allow in two threads at once (``SystemError: AST constructor recursion depth mismatch``
+    in a study's thread worker): the generation holds the load lock."""
+    from dyncompare.engines.bsm import kernel  # noqa: PLC0415
+    from dyncompare.integrator.tableau import RK4  # noqa: PLC0415
+
+    held = []
+    original = loop_cache._module_text
+
+    def spy(*args):
+        held.append(loop_cache._LOAD_LOCK._is_owned())
+        return original(*args)
+
+    monkeypatch.setattr(loop_cache, "_module_text", spy)
+    monkeypatch.setattr(loop_cache, "cache_dir", lambda: tmp_path)
+    loop_cache._cached.cache_clear()
+    try:
+        loop_cache.cached_loop(fixed._fixed_loop, RK4, RK4.weights()[:1] * (1.0 + 2.0**-41), True, kernel.rhs,
+                               fixed.no_input, kernel.post_step)
+    finally:
+        loop_cache._cached.cache_clear()
+    assert held == [True]

@@ -149,8 +149,10 @@ def _load(text: str, folder: Path):
     return module
 
 
-#: one thread at a time writes, imports and compiles a generated module: a second thread
-#: must not find a module in ``sys.modules`` that the first is still executing
+#: one thread at a time generates, writes, imports and compiles a generated module: a second
+#: thread must not find a module in ``sys.modules`` that the first is still executing, and
+#: CPython 3.11's ``ast.parse`` is not safe in two threads at once (``SystemError: AST
+#: constructor recursion depth mismatch``, seen with the studies' thread workers)
 _LOAD_LOCK = threading.RLock()
 
 
@@ -161,10 +163,10 @@ def _cached(loop, a: bytes, a_shape: tuple, c: bytes, weights: bytes, w_shape: t
     if folder is None:
         return None
     arrays = (np.frombuffer(a).reshape(a_shape), np.frombuffer(c), np.frombuffer(weights).reshape(w_shape))
-    text = _module_text(loop, *arrays, in_place, rhs, pre_step, post_step)
-    if text is None:
-        return None
     with _LOAD_LOCK:
+        text = _module_text(loop, *arrays, in_place, rhs, pre_step, post_step)
+        if text is None:
+            return None
         return _load(text, folder).run
 
 
