@@ -16,6 +16,7 @@ from dyncompare.runner import plan, run_case
 from dyncompare.scenarios import SCENARIOS
 from dyncompare.scenarios import compare_rw_panels as rw
 from dyncompare.scenarios import compare_torque as tq
+from dyncompare.scenarios import compare_torque_analysis
 from dyncompare.scenarios.spacecraft_models import wheel_mass_fraction
 
 NAN = float("nan")
@@ -212,7 +213,7 @@ def momentum_60s():
     cases = tq.cases(p)
     fine = {f"{m}_fine": run_case(cases[f"{m}_fine"]) for m in tq.CASES}
     assert all(cases[k].grid.record_every == 1 for k in fine)
-    return tq.momentum(p, fine)
+    return compare_torque_analysis.momentum(p, fine)
 
 
 @pytest.mark.parametrize("case", list(tq.CASES))

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .attitude import mrp_to_dcm, principal_angle_between
+from .metrics import attitude_difference
 from .spacecraft.propulsion import G0
 
 
@@ -154,6 +155,22 @@ def burn_metrics(h: VarMassHistory, mu: float, isp: float) -> dict:
         "max_abs_rho_m": np.abs(h.rho).max(axis=0).tolist() if h.rho.shape[1] else [],
         "max_abs_phi_rad": float(np.abs(h.phi).max()),
         "max_abs_theta_rad": float(np.abs(h.theta).max()),
+    }
+
+
+def burn_differences(a: VarMassHistory, b: VarMassHistory, metrics_a: dict, metrics_b: dict) -> dict[str, float]:
+    """Run ``b`` against run ``a`` (same grid; ``metrics_*``: their :func:`burn_metrics`):
+    ``attitude_max_rad`` and ``attitude_final_rad`` (principal angle), ``mass_max_abs_kg``
+    and ``tank_mass_max_abs_kg`` (largest |difference| of system mass and tank load), and
+    ``angle_to_velocity_frame_diff_rad`` (b's final angle to the velocity frame minus a's)."""
+    att = attitude_difference(a.sigma_BN, b.sigma_BN)
+    return {
+        "attitude_max_rad": float(att.max()),
+        "attitude_final_rad": float(att[-1]),
+        "mass_max_abs_kg": float(np.abs(a.m_total - b.m_total).max()),
+        "tank_mass_max_abs_kg": float(np.abs(a.m_tank - b.m_tank).max()),
+        "angle_to_velocity_frame_diff_rad": metrics_b["angle_to_velocity_frame_rad"]
+        - metrics_a["angle_to_velocity_frame_rad"],
     }
 
 

@@ -90,6 +90,20 @@ def require(name: str, value: float, bound: float, *, above: float | None = None
         raise CheckFailed(f"{name}: {value!r} is not above {float(above)!r}")
 
 
+def require_above(name: str, value: float, floor: float) -> None:
+    """Assert ``value > floor`` for the check ``name`` (a lower bound only: :func:`require`
+    with no upper bound)."""
+    require(name, value, np.inf, above=floor)
+
+
+def require_maxima(label: str, block: dict[str, Any], bounds: dict[str, float]) -> None:
+    """Each cross-engine maximum of ``block`` (``cross_engine_<key>``) below its bound in
+    ``bounds`` (``<key>`` -> bound, in the key's units); checks named
+    ``"<label>: cross-engine <key>"``."""
+    for key, bound in bounds.items():
+        require(f"{label}: cross-engine {key}", block[f"cross_engine_{key}"], bound)
+
+
 def require_true(name: str, condition: bool, detail: str = "") -> None:
     """Assert ``condition`` for the check ``name`` (``CheckFailed`` with ``detail``)."""
     if not condition:
@@ -119,7 +133,7 @@ def require_positive_costs(label: str, row: dict[str, Any]) -> None:
     """Each engine's ``<engine>_s_per_step`` of ``row`` (:func:`attach_step_costs`), when timed, is > 0."""
     if "bsm_s_per_step" in row:
         for e in ("bsm", "mujoco"):
-            require(f"{label}: {e} cost per step [s]", row[f"{e}_s_per_step"], np.inf, above=0.0)
+            require_above(f"{label}: {e} cost per step [s]", row[f"{e}_s_per_step"], 0.0)
 
 
 @dataclass
@@ -181,6 +195,16 @@ def final_states(runs: dict[str, Trajectory], attitude: bool = True) -> dict[str
     """``{"bsm": block, "mujoco": block}``: the ``final_state`` entry of a summary
     (:func:`final_state_block` of each engine's run in ``runs``)."""
     return {e: final_state_block(runs[e], attitude) for e in ("bsm", "mujoco")}
+
+
+def case_summary(runs: dict[str, Trajectory], quantities: tuple[str, ...] = (), attitude: bool = True,
+                 **extra: Any) -> dict[str, Any]:
+    """The summary block of one case run on both engines: ``n_samples`` (the BSM's), the
+    cross-engine maxima of ``quantities`` (:func:`dyncompare.metrics.max_differences`), the
+    ``extra`` entries, then ``final_state`` (:func:`final_states`, with ``attitude``)."""
+    bsm, mj = runs["bsm"], runs["mujoco"]
+    return {"n_samples": bsm.n_samples, **metrics.max_differences(bsm, mj, quantities), **extra,
+            "final_state": final_states(runs, attitude)}
 
 
 def summary_header(scenario: str, params: dict[str, Any]) -> dict[str, Any]:

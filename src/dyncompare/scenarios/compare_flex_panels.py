@@ -30,7 +30,7 @@ import numpy as np
 from .. import metrics
 from ..case import Case, InitialState, TimeGrid
 from . import common
-from .common import require
+from .common import require, require_above
 from .parameters import FREE_FLOATING, Param, common_parameters, validator, whole_counts
 from .spacecraft_models import CHAIN_ARRAY_PARAMETERS, chain_dof, chain_spacecraft, chain_step, check_chain_parameters
 from .spacecraft_models import panel_layout_parameter, rigid_array_swing
@@ -52,9 +52,8 @@ TIMED = common.fixed_rows({case_label(n): str(n) for n in DEFAULT_N})
 TIMING_HEADER = "Segments per array"
 
 PARAMETERS: list[Param] = (
-    [q for q in common_parameters(dt=0.01, record_dt=0.01) if q.name not in ("dt", "record_dt")]
-    + [Param("dt", 0.01, "s", "largest step: dt(N) = min(dt, T_n(N)/200)", low=0.0, low_open=True),
-       Param("n_segments_list", list(DEFAULT_N), "-", "segments per array, one case each", kind="list", low=1.0)]
+    common_parameters(dt=0.01, record_dt=None, dt_doc="largest step: dt(N) = min(dt, T_n(N)/200)")
+    + [Param("n_segments_list", list(DEFAULT_N), "-", "segments per array, one case each", kind="list", low=1.0)]
     + CHAIN_ARRAY_PARAMETERS
     + [Param("window_s", 8.0, "s", "accuracy window, every step recorded", low=0.0, low_open=True),
        Param("timing_steps", 600, "-", "RK4 steps per timed run (cost per step)", kind="int", low=1),
@@ -148,8 +147,8 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
         require(f"N = {n}: BSM vs MuJoCo hub attitude [rad]", r["cross_engine_attitude_max_rad"], ATTITUDE_BOUND_RAD)
         common.require_every_step(f"N = {n}", r, p["window_s"])
         if p["theta0_deg"] != 0:
-            require(f"N = {n}: root joint range [rad]", r["root_theta_range_rad"], np.inf,
-                    above=0.1 * rigid_array_swing(p, p["window_s"]))
+            require_above(f"N = {n}: root joint range [rad]", r["root_theta_range_rad"],
+                          0.1 * rigid_array_swing(p, p["window_s"]))
         common.require_positive_costs(f"N = {n}", r)
 
 

@@ -14,18 +14,17 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
-
 from .. import metrics
 from ..case import Case, TimeGrid, as_gravity
 from . import common
 from . import compare_orbit_multibody_experiments as experiments
 from . import compare_orbit_multibody_gravity as gravity
 from ..gravity_torque import case_rate_estimate
-from .common import final_states, initial_orbit_state, kepler_errors, kepler_truth, orbit_elements, orbit_period, require
+from .common import initial_orbit_state, kepler_errors, kepler_truth, orbit_elements, orbit_period
+from .common import require, require_above
 from .compare_orbit_multibody_experiments import check_experiments, experiment_cases  # noqa: F401  (the scenario API)
 from .parameters import Param, at_defaults, check_horizon, common_parameters, validator
-from .spacecraft_models import SPACECRAFT_PARAMETERS, build_spacecraft, check_spacecraft_parameters, initial_state, inputs
+from .spacecraft_models import SPACECRAFT_PARAMETERS, check_spacecraft_parameters, multibody_case
 
 NAME = "scenarioCompareOrbitMultibody"
 REGIMES = {"compact": "Compact (hub + wheels)", "extended": "Extended (+ offset panels)"}
@@ -58,12 +57,8 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
     """Both regimes on the initial orbit, with the engine options of the parameters."""
     r0, v0 = initial_orbit_state(p["mu"], orbit_elements(p))
     grid = TimeGrid.from_horizon(p["dt"], horizon(p), p["record_dt"], horizon_name="n_orbits")
-    out = {}
-    for regime in REGIMES:
-        sc = build_spacecraft(p, regime == "extended")
-        out[regime] = Case(sc, initial_state(p, sc, r0, v0), grid, as_gravity(p["mu"]), inputs(p, sc), name=regime,
-                           options=gravity.options(p))
-    return out
+    return {regime: multibody_case(p, regime == "extended", grid, r0, v0, as_gravity(p["mu"]), name=regime,
+                                   options=gravity.options(p)) for regime in REGIMES}
 
 
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
@@ -74,15 +69,11 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
                                                                                      orbit_elements(p).a)}
     for regime in REGIMES:
         bsm, mj = trajectories[regime]["bsm"], trajectories[regime]["mujoco"]
-        s[regime] = {
-            "n_samples": bsm.n_samples,
-            **kepler_errors(p, trajectories[regime]),
-            "cross_engine_orbit_max_m": metrics.max_difference(bsm, mj, "position"),
-            **metrics.max_differences(bsm, mj, ("attitude", "wheel_speed")),
-        }
+        s[regime] = common.case_summary(trajectories[regime], ("attitude", "wheel_speed"),
+                                        **kepler_errors(p, trajectories[regime]),
+                                        cross_engine_orbit_max_m=metrics.max_difference(bsm, mj, "position"))
         s[regime]["attitude_accel_scale_from_peak_radps2"] = float(
             2.0 * s[regime]["cross_engine_attitude_max_rad"] / float(bsm.t_s[-1]) ** 2)
-        s[regime]["final_state"] = final_states(trajectories[regime])
     s.update(experiments.summarize(p, cases, trajectories))
     return s
 
@@ -119,8 +110,8 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     require("compact: BSM vs Kepler [m]", c["bsm_vs_kepler_max_m"], 2e-7 * steps_scale * p["n_orbits"] ** 1.5)
     require("extended: cross-engine CoM [m]", e["cross_engine_orbit_max_m"], 2e-5 * steps_scale)
     if (p["mujoco_gravity"], p["bsm_gravity_gradient"]) == ("per_body", "none"):
-        require("extended attitude difference over 100 x the compact floor [rad]", e["cross_engine_attitude_max_rad"],
-                np.inf, above=100 * c["cross_engine_attitude_max_rad"])
+        require_above("extended attitude difference over 100 x the compact floor [rad]",
+                      e["cross_engine_attitude_max_rad"], 100 * c["cross_engine_attitude_max_rad"])
     if at_defaults(PARAMETERS, p):
         require("defaults: |extended attitude - 0.7944| [rad]", abs(e["cross_engine_attitude_max_rad"] - 0.7944), 0.01)
         require("defaults: extended cross-engine CoM [m]", e["cross_engine_orbit_max_m"], 2e-6)

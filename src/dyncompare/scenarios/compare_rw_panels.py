@@ -20,10 +20,9 @@ import numpy as np
 from .. import metrics
 from ..case import Case, TimeGrid
 from . import common
-from .common import final_states, require, require_sample_count, sample_count
+from .common import require, require_above, require_maxima, require_sample_count, sample_count
 from .parameters import FREE_FLOATING, Param, at_defaults, check_whole_multiple, common_parameters, validator
-from .spacecraft_models import build_spacecraft, check_spacecraft_parameters, initial_state, inputs, spacecraft_parameters
-from .spacecraft_models import wheel_mass_fraction
+from .spacecraft_models import check_spacecraft_parameters, multibody_case, spacecraft_parameters, wheel_mass_fraction
 
 NAME = "scenarioCompareRwPanels"
 #: wheel-body mass [kg] of the diagnostic run that removes the wheel-mass model difference
@@ -46,11 +45,9 @@ DEFAULT_BOUNDS = {
                  "panel_theta_max_rad": 5e-9},
 }
 
-PARAMETERS: list[Param] = (
-    common_parameters(dt=0.02, record_dt=0.5)
-    + [Param("tf", 120.0, "s", "horizon, a whole multiple of record_dt", low=0.0, low_open=True)]
-    + spacecraft_parameters(panel_layout="toward_minus_x")  # Basilisk's script: both panels toward -x
-)
+PARAMETERS: list[Param] = common_parameters(dt=0.02, record_dt=0.5) + [
+    Param("tf", 120.0, "s", "horizon, a whole multiple of record_dt", low=0.0, low_open=True),
+] + spacecraft_parameters(panel_layout="toward_minus_x")  # Basilisk's script: both panels toward -x
 
 
 def _check(p: dict[str, Any]) -> None:
@@ -61,18 +58,13 @@ def _check(p: dict[str, Any]) -> None:
 validate_parameters = validator(PARAMETERS, _check, FREE_FLOATING)
 
 
-def _case(p: dict[str, Any], engines=("bsm", "mujoco"), name: str = "free floating") -> Case:
-    sc = build_spacecraft(p, True)
-    grid = TimeGrid.from_horizon(p["dt"], p["tf"], p["record_dt"])
-    return Case(sc, initial_state(p, sc, np.zeros(3), np.zeros(3)), grid, None, inputs(p, sc), engines=engines,
-                name=name)
-
-
 def cases(p: dict[str, Any]) -> dict[str, Case]:
     """The free flyer on both engines, and MuJoCo again with near-massless wheel bodies (the
     BSM's balanced wheels carry no mass at all)."""
-    return {"main": _case(p), "massless_wheels": _case({**p, "rw_mass": NEAR_MASSLESS_WHEEL_KG}, ("mujoco",),
-                                                        "near-massless MuJoCo wheels")}
+    grid = TimeGrid.from_horizon(p["dt"], p["tf"], p["record_dt"])
+    return {"main": multibody_case(p, True, grid, name="free floating"),
+            "massless_wheels": multibody_case({**p, "rw_mass": NEAR_MASSLESS_WHEEL_KG}, True, grid, engines=("mujoco",),
+                                              name="near-massless MuJoCo wheels")}
 
 
 def cross_engine_metrics(bsm, mj) -> dict[str, float]:
@@ -91,15 +83,11 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
     """Cross-engine maxima, the wheel-mass diagnostic, the hinge amplitude, final states."""
     bsm, mj = trajectories["main"]["bsm"], trajectories["main"]["mujoco"]
     massless = trajectories["massless_wheels"]["mujoco"]
-    return {
-        "n_samples": bsm.n_samples,
-        "tf_s": float(bsm.t_s[-1]),
-        **cross_engine_metrics(bsm, mj),
-        "wheel_mass_fraction": wheel_mass_fraction(cases["main"].spacecraft),
-        "near_massless_wheels": {"rw_mass_kg": NEAR_MASSLESS_WHEEL_KG, **cross_engine_metrics(bsm, massless)},
-        "final_state": final_states(trajectories["main"]),
-        "panel_theta_amplitude_rad": float(np.abs(bsm.panel_theta).max()),
-    }
+    return common.case_summary(
+        trajectories["main"], tf_s=float(bsm.t_s[-1]), **cross_engine_metrics(bsm, mj),
+        wheel_mass_fraction=wheel_mass_fraction(cases["main"].spacecraft),
+        near_massless_wheels={"rw_mass_kg": NEAR_MASSLESS_WHEEL_KG, **cross_engine_metrics(bsm, massless)},
+        panel_theta_amplitude_rad=float(np.abs(bsm.panel_theta).max()))
 
 
 def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
@@ -120,19 +108,17 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     eps = np.finfo(float).eps
     growth = max(1.0, (p["tf"] / 120.0) ** 2) * max(1.0, (p["dt"] / 0.02) ** 4)
     nm = summary["near_massless_wheels"]
-    for key, units in (("attitude_max_rad", NEAR_MASSLESS_ATTITUDE_UNITS[p["panel_layout"]]), ("rate_max_radps", 1e2),
-                       ("wheel_speed_max_radps", 1e4),
-                       ("panel_theta_max_rad", 1e2)):
-        require(f"near-massless wheels: cross-engine {key}", nm[f"cross_engine_{key}"], units * eps * growth)
+    units = {"attitude_max_rad": NEAR_MASSLESS_ATTITUDE_UNITS[p["panel_layout"]], "rate_max_radps": 1e2,
+             "wheel_speed_max_radps": 1e4, "panel_theta_max_rad": 1e2}
+    require_maxima("near-massless wheels", nm, {key: u * eps * growth for key, u in units.items()})
     model_bound = 3.0 * summary["wheel_mass_fraction"] * summary["panel_theta_amplitude_rad"]
     require("hinge difference within the wheel-mass model bound [rad]", summary["cross_engine_panel_theta_max_rad"],
             model_bound + 1e2 * eps * growth)
     if p["rw_mass"] > 1e3 * nm["rw_mass_kg"]:
-        require("hinge difference above 1e3 x its near-massless value [rad]", summary["cross_engine_panel_theta_max_rad"],
-                np.inf, above=1e3 * nm["cross_engine_panel_theta_max_rad"])
+        require_above("hinge difference above 1e3 x its near-massless value [rad]",
+                      summary["cross_engine_panel_theta_max_rad"], 1e3 * nm["cross_engine_panel_theta_max_rad"])
     if at_defaults(PARAMETERS, p, ignore=("panel_layout",)):
-        for key, bound in DEFAULT_BOUNDS[p["panel_layout"]].items():
-            require(f"defaults ({p['panel_layout']}): cross-engine {key}", summary[f"cross_engine_{key}"], bound)
+        require_maxima(f"defaults ({p['panel_layout']})", summary, DEFAULT_BOUNDS[p["panel_layout"]])
     require_sample_count(summary["n_samples"], sample_count(p["tf"], p["record_dt"]))
 
 

@@ -19,23 +19,19 @@ from typing import Any
 
 import numpy as np
 
-from .. import metrics
-from ..attitude.momentum import sampled_momentum_errors
 from ..case import Case, Inputs, InitialState, TimeGrid, as_gravity
 from ..spacecraft import Hub, Spacecraft
 from ..spacecraft.description import check_inertia
 from . import common
-from .common import final_states, initial_orbit_state, orbit_elements, require, require_sample_count, require_true
+from .common import initial_orbit_state, orbit_elements, require, require_sample_count, require_true
+from . import compare_torque_analysis as analysis
 from . import compare_torque_experiments as experiments
 from .compare_torque_experiments import check_floor_ensemble, experiment_cases  # noqa: F401  (the scenario API)
-from .floors import bias_roundoff_estimate
 from .parameters import Param, check_whole_multiple, common_parameters, validator
 
 NAME = "scenarioCompareTorque"
 #: the two cases of the scenario (also the ``bench`` regimes), with their table labels
 CASES = {"orbiting": "Orbiting", "at_rest": "At rest"}
-#: dt divisors of the MuJoCo motion floor study: dt, dt/2, dt/4
-DT_REFINEMENTS = (1, 2, 4)
 TIMED = common.fixed_rows(CASES)
 TIMING_HEADER = "Case"
 
@@ -74,56 +70,20 @@ def cases(p: dict[str, Any]) -> dict[str, Case]:
     check); MuJoCo at dt/2 and dt/4; MuJoCo coasting."""
     out = {m: _case(p, m, p["dt"]) for m in CASES}
     out.update({f"{m}_fine": _case(p, m, p["dt"], every_step=True) for m in CASES})
-    for k in DT_REFINEMENTS[1:]:
+    for k in analysis.DT_REFINEMENTS[1:]:
         out.update({f"{m}_dt{k}": _case(p, m, p["dt"] / k, engines=("mujoco",)) for m in CASES})
     out["coasting"] = _case(p, "coasting", p["dt"], engines=("mujoco",))
     return out
 
 
-def momentum(p: dict[str, Any], trajectories: dict) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray]]]:
-    """``{motion: {engine: (t_s, |H - H_analytic| / |H_analytic|)}}`` on the record_dt grid,
-    from the every-step runs (the quadrature is then far below the engines' own error)."""
-    every = int(round(p["record_dt"] / p["dt"]))
-    return {m: sampled_momentum_errors({e: trajectories[f"{m}_fine"][e] for e in ("bsm", "mujoco")},
-                                       np.diag(p["inertia_diag"]), p["torque_B"], every) for m in CASES}
-
-
-def motion_by_dt(p: dict[str, Any], trajectories: dict) -> dict[float, tuple[np.ndarray, np.ndarray]]:
-    """MuJoCo attitude difference orbiting vs at rest per step ``dt / k``: ``{dt: (t_s, rad)}``."""
-    out = {}
-    for k in DT_REFINEMENTS:
-        orb, rest = (trajectories[m if k == 1 else f"{m}_dt{k}"]["mujoco"] for m in CASES)
-        out[p["dt"] / k] = (orb.t_s, metrics.attitude_difference(orb.sigma_BN, rest.sigma_BN))
-    return out
-
-
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> dict[str, Any]:
-    """The motion metrics (orbiting vs at rest), then one block per motion."""
-    orb, rest, coast = trajectories["orbiting"], trajectories["at_rest"], trajectories["coasting"]["mujoco"]
-    mom, by_dt = momentum(p, trajectories), motion_by_dt(p, trajectories)
-    s = {
-        "tf_s": float(orb["bsm"].t_s[-1]),
-        "bsm_motion_identical": bool(np.array_equal(orb["bsm"].sigma_BN, rest["bsm"].sigma_BN)
-                                     and np.array_equal(orb["bsm"].omega_BN_B, rest["bsm"].omega_BN_B)),
-        **metrics.max_differences(orb["bsm"], rest["bsm"], ("attitude",), "bsm_motion_"),
-        **metrics.max_differences(orb["mujoco"], rest["mujoco"], ("attitude", "rate"), "mujoco_motion_"),
-        **metrics.max_differences(coast, rest["mujoco"], ("attitude",), "mujoco_coasting_"),
-        "bias_roundoff_estimate_radps2": bias_roundoff_estimate(p["mass"], cases["orbiting"].initial.v_CN_N,
-                                                                p["inertia_diag"]),
-        "mujoco_motion_attitude_max_rad_by_dt": {f"{dt:g}": float(a.max()) for dt, (_, a) in by_dt.items()},
-    }
+    """The motion metrics (:func:`.compare_torque_analysis.motion_summary`), then one block
+    per motion, with each engine's largest momentum error (:func:`.compare_torque_analysis.momentum_maxima`)."""
+    s = analysis.motion_summary(p, cases, trajectories)
     if "orbiting/mujoco/com_relative" in trajectories:  # the experiments (our engines only)
         s.update(experiments.summarize(p, trajectories))
-    for m in CASES:
-        b, mj = trajectories[m]["bsm"], trajectories[m]["mujoco"]
-        s[m] = {
-            "n_samples": b.n_samples,
-            **metrics.max_differences(b, mj, ("attitude", "rate")),
-            "bsm_momentum_error_max": float(mom[m]["bsm"][1].max()),
-            "mujoco_momentum_error_max": float(mom[m]["mujoco"][1].max()),
-            "final_state": final_states(trajectories[m]),
-        }
-    return s
+    mom = analysis.momentum_maxima(p, trajectories)
+    return {**s, **{m: common.case_summary(trajectories[m], ("attitude", "rate"), **mom[m]) for m in CASES}}
 
 
 def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
@@ -132,7 +92,8 @@ def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, A
     from .compare_torque_figures import plot_results
 
     main = {m: trajectories[m] for m in CASES}
-    return plot_results(main, momentum(p, trajectories), motion_by_dt(p, trajectories), trajectories["coasting"]["mujoco"])
+    return plot_results(main, analysis.momentum(p, trajectories), analysis.motion_by_dt(p, trajectories),
+                        trajectories["coasting"]["mujoco"])
 
 
 def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
@@ -144,7 +105,8 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
        (:func:`.compare_torque_experiments.check_floor_ensemble`); in the com_relative frame it is gone (below 1e-3 of
        the ensemble median at dt);
     4. both engines' angular momentum follows the analytic H(t) within 1e-6 relative
-       (scaled by (dt/0.1 s)^4 for coarser steps), and at rest within 1e-7.
+       (scaled by (dt/0.1 s)^4 for coarser steps), and at rest within 1e-7
+       (:func:`.compare_torque_analysis.check_momentum`).
     """
     require_true("BSM orbiting vs at rest bit-identical", summary["bsm_motion_identical"])
     require("BSM orbiting vs at rest [rad]", summary["bsm_motion_attitude_max_rad"], np.nextafter(0.0, 1.0))
@@ -153,10 +115,8 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
     check_floor_ensemble(summary)
     for dt, f in summary["mujoco_motion_attitude_max_rad_by_dt"].items():
         require(f"MuJoCo orbiting vs at rest at dt = {dt} s [rad]", f, 1e-4, above=1e-10)
-    rtol = 1e-6 * max(1.0, (p["dt"] / 0.1) ** 4)
+    analysis.check_momentum(summary, p)
     for m in CASES:
-        for e in ("bsm", "mujoco"):
-            require(f"{e} momentum error, {m}", summary[m][f"{e}_momentum_error_max"], rtol if m == "orbiting" else 0.1 * rtol)
         require_sample_count(summary[m]["n_samples"], common.sample_count(p["tf"], p["record_dt"]))
 
 

@@ -13,20 +13,18 @@ first-stage mass-flow lag (:mod:`.compare_variable_mass_experiments`).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from typing import Any
 
 import numpy as np
 
-from .. import metrics
 from ..attitude import dcm_to_quaternion, quaternion_to_mrp
 from ..case import InitialState, TimeGrid, as_gravity
 from ..case.options import CHOICES, EngineOptions
 from ..case.varmass import VarMassCase
 from ..reference.documented import VARIABLE_MASS_COMPONENT_FIGURES, VARIABLE_MASS_FIGURES as BASILISK_FIGURES
 from ..spacecraft.propulsion import series_spacecraft
-from ..varmass_metrics import burn_metrics, velocity_frame
+from ..varmass_metrics import burn_differences, burn_metrics, velocity_frame
 from . import common
 from . import compare_variable_mass_experiments as experiments
 from .common import orbit_elements, require, require_true
@@ -37,11 +35,8 @@ NAME = "scenarioCompareVariableMass"
 
 #: the circular orbit of the series (argument of latitude 85.3 deg as the true anomaly); every
 #: step recorded: the slosh maxima Basilisk documents are over every step (1 s samples miss 3 % of them)
-_ORBIT = {"eccentricity": 0.0, "arg_periapsis_deg": 0.0, "true_anomaly_deg": 85.3}
-PARAMETERS: list[Param] = [
-    dataclasses.replace(q, default=_ORBIT[q.name]) if q.name in _ORBIT else q
-    for q in common_parameters(dt=0.05, record_dt=0.05)
-] + [
+PARAMETERS: list[Param] = common_parameters(dt=0.05, record_dt=0.05, eccentricity=0.0, arg_periapsis_deg=0.0,
+                                            true_anomaly_deg=85.3) + [
     Param("duration_s", 900.0, "s", "burn duration, a whole multiple of record_dt", low=0.0, low_open=True),
     Param("use_thruster", True, kind="bool", doc="thrust on (False: no thrust, the same mass flow as a leak)"),
     Param("first_stage_zero_flow", True, kind="bool",
@@ -87,7 +82,6 @@ def summarize(p: dict[str, Any], cases: dict, trajectories: dict) -> dict[str, A
     isp = main.spacecraft.thruster.isp
     h = {e: runs[e].extras["history"] for e in ("bsm", "mujoco")}
     m_end = main.expected_final_mass
-    att = metrics.attitude_difference(h["bsm"].sigma_BN, h["mujoco"].sigma_BN)
     m = {e: burn_metrics(h[e], p["mu"], isp) for e in h}
     return {
         "n_samples": runs["bsm"].n_samples,
@@ -97,14 +91,7 @@ def summarize(p: dict[str, Any], cases: dict, trajectories: dict) -> dict[str, A
         "mujoco": m["mujoco"],
         "mass_budget": {"expected_final_kg": m_end,
                         **{f"{e}_residual_kg": float(runs[e].final.extras["history"].m_total[0] - m_end) for e in h}},
-        "cross_engine": {
-            "attitude_max_rad": float(att.max()),
-            "attitude_final_rad": float(att[-1]),
-            "mass_max_abs_kg": float(np.abs(h["bsm"].m_total - h["mujoco"].m_total).max()),
-            "tank_mass_max_abs_kg": float(np.abs(h["bsm"].m_tank - h["mujoco"].m_tank).max()),
-            "angle_to_velocity_frame_diff_rad": m["mujoco"]["angle_to_velocity_frame_rad"]
-            - m["bsm"]["angle_to_velocity_frame_rad"],
-        },
+        "cross_engine": burn_differences(h["bsm"], h["mujoco"], m["bsm"], m["mujoco"]),
         "experiments": experiments.summarize(p, cases, trajectories, m["bsm"]),
     }
 

@@ -8,6 +8,7 @@ through :func:`validate`, which rejects unknown names and bad values with a
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 from dataclasses import dataclass
@@ -134,9 +135,26 @@ def _as_float(value: Any) -> float | None:
         return math.inf
 
 
-def common_parameters(dt: float, record_dt: float) -> list[Param]:
-    """The parameters every scenario notebook has (:ref:`conventions <conventions-parameters>`), with its dt defaults."""
-    return [
+def common_parameters(dt: float, record_dt: float | None, dt_doc: str = "integrator step",
+                      **defaults: Any) -> list[Param]:
+    """The parameters every scenario notebook has (:ref:`conventions <conventions-parameters>`), with its dt defaults.
+
+    Parameters
+    ----------
+    dt, record_dt : float
+        Defaults of the integrator step and the sampling period [s]; ``record_dt=None``: no
+        sampling period (a scenario that records every step).
+    dt_doc : str
+        What ``dt`` is in this scenario.
+    **defaults
+        Other defaults of the orbit parameters (name -> value in the parameter's unit).
+
+    Raises
+    ------
+    ValueError
+        ``defaults`` names no common parameter.
+    """
+    spec = [
         Param("results_dir", "results", kind="path", doc="where JSON, CSV and SVG files go"),
         Param("save_timing", False, kind="bool", doc="also run the runtime protocol and write the runtime CSV"),
         Param("timing_trials", 5, kind="int", low=1, doc="measured trials of the runtime protocol"),
@@ -147,9 +165,14 @@ def common_parameters(dt: float, record_dt: float) -> list[Param]:
         Param("raan_deg", 48.2, "deg", "", low=-360.0, high=360.0),
         Param("arg_periapsis_deg", 347.8, "deg", "", low=-360.0, high=360.0),
         Param("true_anomaly_deg", 85.3, "deg", "", low=-360.0, high=360.0),
-        Param("dt", dt, "s", "integrator step", low=0.0, low_open=True),
-        Param("record_dt", record_dt, "s", "sampling period, a whole multiple of dt", low=0.0, low_open=True),
+        Param("dt", dt, "s", dt_doc, low=0.0, low_open=True),
     ]
+    if record_dt is not None:
+        spec.append(Param("record_dt", record_dt, "s", "sampling period, a whole multiple of dt", low=0.0, low_open=True))
+    unknown = sorted(set(defaults) - {q.name for q in spec})
+    if unknown:
+        raise ValueError(f"defaults: {unknown} are not common parameters")
+    return [dataclasses.replace(q, default=defaults[q.name]) if q.name in defaults else q for q in spec]
 
 
 def validate(

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from ..case import InitialState, Inputs
+from ..case import Case, InitialState, Inputs, TimeGrid
 from ..spacecraft import HingedPanel, Hub, ReactionWheel, Spacecraft
 from ..spacecraft.chain import HingedChain
 from ..spacecraft.description import check_inertia
@@ -129,6 +129,17 @@ def wheel_mass_fraction(sc: Spacecraft) -> float:
 def inputs(p: dict[str, Any], sc: Spacecraft, *, wheel_torques: bool = True) -> Inputs:
     """The wheels' constant motor torques ``rw_torque`` (off with ``wheel_torques=False``)."""
     return Inputs.build(len(sc.wheels), len(sc.panels), wheel_torque=p["rw_torque"] if wheel_torques else None)
+
+
+def multibody_case(p: dict[str, Any], with_panels: bool, grid: TimeGrid, r_CN_N=None, v_CN_N=None, gravity=None,
+                   **case_fields: Any) -> Case:
+    """The wheel-and-panel spacecraft of ``p`` (:func:`build_spacecraft`, panels when
+    ``with_panels``) as a case on ``grid``: :func:`initial_state` with the system CoM at
+    ``r_CN_N`` [m], ``v_CN_N`` [m/s] (default: at rest at the origin), ``gravity``, the wheel
+    torques of :func:`inputs`; ``case_fields``: the other :class:`~dyncompare.case.Case` fields."""
+    sc = build_spacecraft(p, with_panels)
+    r, v = (np.zeros(3) if x is None else x for x in (r_CN_N, v_CN_N))
+    return Case(sc, initial_state(p, sc, r, v), grid, gravity, inputs(p, sc), **case_fields)
 
 
 # ---------------------------------------------------------------------- hinged-chain arrays
