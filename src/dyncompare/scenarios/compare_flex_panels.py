@@ -25,14 +25,12 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
-from .. import metrics
-from ..case import Case, InitialState, TimeGrid
+from ..case import Case, TimeGrid
 from . import common
 from .common import require, require_above
+from .compare_flex_panels_rows import summary_rows
 from .parameters import FREE_FLOATING, Param, common_parameters, validator, whole_counts
-from .spacecraft_models import CHAIN_ARRAY_PARAMETERS, chain_dof, chain_spacecraft, chain_step, check_chain_parameters
+from .spacecraft_models import CHAIN_ARRAY_PARAMETERS, chain_case, chain_step, check_chain_parameters
 from .spacecraft_models import panel_layout_parameter, rigid_array_swing
 
 NAME = "scenarioCompareFlexPanels"
@@ -73,8 +71,7 @@ def case(p: dict[str, Any], n: int, engines=("bsm", "mujoco")) -> Case:
     """The accuracy case with ``n`` segments per array: the window at ``dt(N)``, every step
     recorded, the system CoM at rest at the origin, attitude identity, ``omega0_B``."""
     grid = TimeGrid.covering(chain_step(p, n), p["window_s"], horizon_name="window_s")
-    init = InitialState(np.zeros(3), np.zeros(3), omega_BN_B=p["omega0_B"])
-    return Case(chain_spacecraft(p, n), init, grid, engines=engines, name=f"{n} segments per array")
+    return chain_case(p, n, grid, engines=engines, name=f"{n} segments per array")
 
 
 def cases(p: dict[str, Any]) -> dict[str, Case]:
@@ -93,47 +90,18 @@ def timed_case(p: dict[str, Any], label: str) -> Case:
     return case(p, int(label.split("=", 1)[1])).with_grid(n_steps=p["timing_steps"], record_every=0)
 
 
-def row(n: int, c: Case, bsm, mj) -> dict[str, Any]:
-    """One row of the summary: the case's grid and the cross-engine maxima over the window."""
-    return {
-        "n_segments": n, "dof": chain_dof(n), "dt_s": c.grid.h, "natural_period_s": c.spacecraft.chains[0].natural_period(),
-        "n_steps": c.grid.n_steps, "tf_s": float(bsm.t_s[-1]), "n_samples": bsm.n_samples,
-        **metrics.max_differences(bsm, mj, ("attitude", "rate", "joint_theta", "position")),
-        "root_theta_range_rad": float(np.ptp(bsm.extras["chain_theta"][:, 0])),
-        "joints": 2 * n,
-    }
-
-
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict,
               timing: list[tuple[str, dict]] | None = None) -> dict[str, Any]:
-    """One row per N (:func:`row`); with ``timing`` (the runtime rows of
-    :func:`~dyncompare.scenarios.common.run`) each row gains ``bsm_s_per_step``,
-    ``mujoco_s_per_step`` and the summary the affine fits."""
-    rows = [row(c.spacecraft.chains[0].n_segments, c, trajectories[label]["bsm"], trajectories[label]["mujoco"])
-            for label, c in cases.items()]
-    out: dict[str, Any] = {
-        "dof_axis": "6 + 4 N, the DOF axis of Basilisk's script (mechanical DOF: 6 + 2 N)",
-        "initial_state": "both engines start the system CoM at rest at the origin",
-        "rows": rows,
-    }
-    if timing is not None:
-        out["timing_steps"] = p["timing_steps"]
-        out["fit_affine"] = common.attach_step_costs(rows, timing, "n_segments", per="per_segment_s")
-    # over every size (the book's overview reads these)
-    out["n_samples"] = sum(r["n_samples"] for r in rows)
-    out["cross_engine_attitude_max_rad"] = max(r["cross_engine_attitude_max_rad"] for r in rows)
-    out["cross_engine_position_max_m"] = max(r["cross_engine_position_max_m"] for r in rows)
-    return out
+    """The rows' conventions, then one row per N with its cost per step when timed
+    (:func:`.compare_flex_panels_rows.summary_rows`)."""
+    return summary_rows(p, cases, trajectories, timing)
 
 
 def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
     """Figures ``validity`` and, when timing ran, ``runtime``."""
-    from .compare_flex_panels_figures import plot_runtime, plot_validity
+    from .compare_flex_panels_figures import plot_results
 
-    figs = {"validity": plot_validity(summary["rows"], ATTITUDE_BOUND_RAD)}
-    if "fit_affine" in summary:
-        figs["runtime"] = plot_runtime(summary["rows"], summary["fit_affine"])
-    return figs
+    return plot_results(summary, ATTITUDE_BOUND_RAD)
 
 
 def check(summary: dict[str, Any], p: dict[str, Any]) -> None:

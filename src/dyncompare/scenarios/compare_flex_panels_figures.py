@@ -53,3 +53,12 @@ def plot_runtime(rows: list[dict], fits: dict):
     ax.set_title("Cost per step against model size (two arrays of N segments)")
     ax.legend(loc="upper left", fontsize=8)
     return fig
+
+
+def plot_results(summary: dict, bound_rad: float) -> dict:
+    """Figures ``validity`` (:func:`plot_validity` of the summary's rows against ``bound_rad``
+    [rad]) and, when timing ran (``fit_affine`` in the summary), ``runtime`` (:func:`plot_runtime`)."""
+    figs = {"validity": plot_validity(summary["rows"], bound_rad)}
+    if "fit_affine" in summary:
+        figs["runtime"] = plot_runtime(summary["rows"], summary["fit_affine"])
+    return figs

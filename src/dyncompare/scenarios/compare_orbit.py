@@ -16,7 +16,7 @@ from .. import metrics
 from ..case import Case, TimeGrid, as_gravity
 from ..spacecraft import Hub, Spacecraft
 from . import common
-from .common import final_states, kepler_errors, kepler_truth, orbit_elements, orbit_period, require
+from .common import kepler_errors, kepler_truth, orbit_elements, orbit_period, require
 from .parameters import Param, check_horizon, common_parameters, validator
 
 NAME = "scenarioCompareOrbit"
@@ -60,17 +60,11 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict) -> 
     """The JSON metrics of the scenario contract and the final states."""
     bsm, mj = trajectories["main"]["bsm"], trajectories["main"]["mujoco"]
     requested, tf = horizon(p)
-    return {
-        "n_samples": bsm.n_samples,
-        "requested_tf_s": requested,
-        "tf_s": tf,
-        "orbit_period_s": orbit_period(p["mu"], orbit_elements(p)),
-        **kepler_errors(p, trajectories["main"]),
-        **metrics.max_differences(bsm, mj, ("position",)),
-        "bsm_energy_drift": metrics.energy_drift(p["mu"], bsm.r_CN_N, bsm.v_CN_N),
-        "mujoco_energy_drift": metrics.energy_drift(p["mu"], mj.r_CN_N, mj.v_CN_N),
-        "final_state": final_states(trajectories["main"], attitude=False),
-    }
+    return common.case_summary(
+        trajectories["main"], ("position",), attitude=False, requested_tf_s=requested, tf_s=tf,
+        orbit_period_s=orbit_period(p["mu"], orbit_elements(p)), **kepler_errors(p, trajectories["main"]),
+        bsm_energy_drift=metrics.energy_drift(p["mu"], bsm.r_CN_N, bsm.v_CN_N),
+        mujoco_energy_drift=metrics.energy_drift(p["mu"], mj.r_CN_N, mj.v_CN_N))
 
 
 def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:

@@ -24,10 +24,10 @@ from ..case.options import CHOICES, EngineOptions
 from ..case.varmass import VarMassCase
 from ..reference.documented import VARIABLE_MASS_COMPONENT_FIGURES, VARIABLE_MASS_FIGURES as BASILISK_FIGURES
 from ..spacecraft.propulsion import series_spacecraft
-from ..varmass_metrics import burn_differences, burn_metrics, velocity_frame
+from ..varmass_metrics import velocity_frame
 from . import common
+from . import compare_variable_mass_analysis as analysis
 from . import compare_variable_mass_experiments as experiments
-from .common import orbit_elements, require, require_true
 from .compare_variable_mass_experiments import experiment_cases  # noqa: F401  (the scenario API)
 from .parameters import Param, at_defaults as _at_defaults, check_whole_multiple, common_parameters, validator
 
@@ -62,7 +62,7 @@ validate_parameters = validator(PARAMETERS, _check)
 
 def initial_state(p: dict[str, Any]) -> InitialState:
     """The system CoM on the initial orbit, body z along v and y along r x v, omega = (0, n, 0)."""
-    r, v = common.initial_orbit_state(p["mu"], orbit_elements(p))
+    r, v = common.initial_orbit_state(p["mu"], common.orbit_elements(p))
     sigma = quaternion_to_mrp(dcm_to_quaternion(velocity_frame(r, v)[0]))
     n = math.sqrt(p["mu"] / p["semi_major_axis_m"] ** 3)
     return InitialState(r, v, sigma, np.array([0.0, n, 0.0]))
@@ -77,23 +77,10 @@ def cases(p: dict[str, Any]) -> dict[str, VarMassCase]:
 
 
 def summarize(p: dict[str, Any], cases: dict, trajectories: dict) -> dict[str, Any]:
-    """The series' metrics per engine, the cross-engine differences and the experiments."""
-    main, runs = cases["main"], trajectories["main"]
-    isp = main.spacecraft.thruster.isp
-    h = {e: runs[e].extras["history"] for e in ("bsm", "mujoco")}
-    m_end = main.expected_final_mass
-    m = {e: burn_metrics(h[e], p["mu"], isp) for e in h}
-    return {
-        "n_samples": runs["bsm"].n_samples,
-        "tf_s": main.grid.tf,
-        "mass_flow_kg_s": main.spacecraft.mass_flow,
-        "bsm": m["bsm"],
-        "mujoco": m["mujoco"],
-        "mass_budget": {"expected_final_kg": m_end,
-                        **{f"{e}_residual_kg": float(runs[e].final.extras["history"].m_total[0] - m_end) for e in h}},
-        "cross_engine": burn_differences(h["bsm"], h["mujoco"], m["bsm"], m["mujoco"]),
-        "experiments": experiments.summarize(p, cases, trajectories, m["bsm"]),
-    }
+    """The series' metrics per engine, the mass budget and the cross-engine differences
+    (:func:`.compare_variable_mass_analysis.burn_summary`), then the experiments."""
+    s = analysis.burn_summary(p, cases["main"], trajectories["main"])
+    return {**s, "experiments": experiments.summarize(p, cases, trajectories, s["bsm"])}
 
 
 def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
@@ -116,26 +103,22 @@ def check(summary: dict[str, Any], p: dict[str, Any]) -> None:
 
     * mass budget: each engine's final mass is the initial mass minus the integral of the
       flow to :data:`MASS_BUDGET_KG` (round-off of 18000 RK4 updates), and the engines' mass
-      histories are identical (the same depletion law, the same arithmetic);
+      histories are identical (the same depletion law, the same arithmetic;
+      :func:`.compare_variable_mass_analysis.check_mass_budget`);
     * with the same (uniform) gravity the engines' attitudes agree to
       :data:`SAME_MODEL_ATTITUDE_RAD`, so a larger per-body difference is the gravity model;
     * at the defaults our BSM reproduces Basilisk's documented figures to the digits they are
       quoted to (:data:`~dyncompare.reference.documented.VARIABLE_MASS_FIGURES`; the 1e-9 agreement with a live Basilisk run is the
       validation tests').
     """
-    for e in ("bsm", "mujoco"):
-        require(f"{e} mass budget [kg]", abs(summary["mass_budget"][f"{e}_residual_kg"]), MASS_BUDGET_KG)
-    cross = summary["cross_engine"]
-    same = cross["mass_max_abs_kg"] == 0.0 and cross["tank_mass_max_abs_kg"] == 0.0
-    require_true("BSM vs MuJoCo mass identical", same, f"max |dm| {cross['mass_max_abs_kg']!r} kg")
-    uniform = cross["attitude_max_rad"] if p["mujoco_gravity"] == "uniform" \
-        else summary["experiments"]["other_gravity"]["attitude_max_rad"]
-    require("BSM vs MuJoCo, uniform gravity, attitude [rad]", uniform, SAME_MODEL_ATTITUDE_RAD)
+    analysis.check_mass_budget(summary, MASS_BUDGET_KG)
+    common.require("BSM vs MuJoCo, uniform gravity, attitude [rad]", experiments.uniform_gravity_attitude(summary, p),
+                   SAME_MODEL_ATTITUDE_RAD)
     if at_defaults(p):
         for key, (want, tol) in BASILISK_FIGURES.items():
-            require(f"BSM {key} vs Basilisk {want}", abs(summary["bsm"][key] - want), tol)
+            common.require(f"BSM {key} vs Basilisk {want}", abs(summary["bsm"][key] - want), tol)
         want, tol = VARIABLE_MASS_COMPONENT_FIGURES["com_shift_z_m"]
-        require(f"BSM CoM shift z vs Basilisk {want} m", abs(summary["bsm"]["com_shift_B_m"][2] - want), tol)
+        common.require(f"BSM CoM shift z vs Basilisk {want} m", abs(summary["bsm"]["com_shift_B_m"][2] - want), tol)
     common.require_sample_count(summary["n_samples"], common.sample_count(summary["tf_s"], p["record_dt"]))
 
 

@@ -50,3 +50,11 @@ def summarize(p: dict[str, Any], cases: dict, trajectories: dict, bsm_metrics: d
         "other_lag": {"first_stage_zero_flow": cases["other_lag"].first_stage_zero_flow,
                       **{f"{k}_change": m_lag[k] - bsm_metrics[k] for k in LAG_METRICS}},
     }
+
+
+def uniform_gravity_attitude(summary: dict[str, Any], p: dict[str, Any]) -> float:
+    """The largest BSM-vs-MuJoCo attitude difference with uniform gravity [rad]: the scenario's
+    own when its ``mujoco_gravity`` is ``uniform``, else that of the other-gravity run."""
+    if p["mujoco_gravity"] == "uniform":
+        return summary["cross_engine"]["attitude_max_rad"]
+    return summary["experiments"]["other_gravity"]["attitude_max_rad"]

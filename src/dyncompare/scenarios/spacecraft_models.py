@@ -179,6 +179,14 @@ def chain_spacecraft(p: dict[str, Any], n: int) -> Spacecraft:
     return Spacecraft(Hub(p["hub_mass"], np.diag(p["hub_inertia"])), chains=array_chains(p, n))
 
 
+def chain_case(p: dict[str, Any], n: int, grid: TimeGrid, **case_fields: Any) -> Case:
+    """The spacecraft of :func:`chain_spacecraft` (``n`` segments per array) as a free-floating
+    case on ``grid``: the system CoM at rest at the origin, attitude identity, ``omega0_B``;
+    ``case_fields``: the other :class:`~dyncompare.case.Case` fields."""
+    init = InitialState(np.zeros(3), np.zeros(3), omega_BN_B=p["omega0_B"])
+    return Case(chain_spacecraft(p, n), init, grid, **case_fields)
+
+
 def chain_natural_period(p: dict[str, Any], n: int) -> float:
     """``T_n = 2 pi sqrt((I_bar + m d^2) / k)`` [s] of one segment of an ``n``-segment array on one joint."""
     return HingedChain.from_array("a", n, p["array_mass"], p["array_length"], p["panel_k"], p["panel_c"]).natural_period()

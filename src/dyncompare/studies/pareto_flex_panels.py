@@ -19,12 +19,10 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
-from ..case import Case, InitialState, TimeGrid
+from ..case import Case, TimeGrid
 from ..scenarios import compare_flex_panels
 from ..scenarios.parameters import Param
-from ..scenarios.spacecraft_models import chain_spacecraft
+from ..scenarios.spacecraft_models import chain_case
 from . import pareto, pareto_module
 from .pareto import Config
 
@@ -77,15 +75,13 @@ def flex_panels_parameters(p: dict[str, Any]) -> dict[str, Any]:
 
 
 def base_case(p: dict[str, Any]) -> Case:
-    """The flexible spacecraft of scenarioCompareFlexPanels (:func:`~dyncompare.scenarios.spacecraft_models.chain_spacecraft`
+    """The flexible spacecraft of scenarioCompareFlexPanels (:func:`~dyncompare.scenarios.spacecraft_models.chain_case`
     of its parameters) on the reference configuration
     (rkf78 at ``adaptive_dt``, ``reference_tol``), final state recorded only; the system CoM
     at rest at the origin."""
-    fp = flex_panels_parameters(p)
-    sc = chain_spacecraft(fp, p["n_segments"])
     grid = TimeGrid.from_horizon(p["adaptive_dt"], p["tf"], None)
-    return Case(sc, InitialState(np.zeros(3), np.zeros(3), omega_BN_B=fp["omega0_B"]), grid, integrator="rkf78",
-                tol=p["reference_tol"], name=f"pareto flex panels N={p['n_segments']}")
+    return chain_case(flex_panels_parameters(p), p["n_segments"], grid, integrator="rkf78", tol=p["reference_tol"],
+                      name=f"pareto flex panels N={p['n_segments']}")
 
 
 def horizon_defect(p: dict[str, Any]) -> dict[str, Any]:

@@ -14,11 +14,9 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from ..case import Case, TimeGrid
 from ..scenarios import compare_rw_panels
-from ..scenarios.spacecraft_models import build_spacecraft, initial_state, inputs
+from ..scenarios.spacecraft_models import build_spacecraft, multibody_case
 from ..spacecraft import Spacecraft
 from . import pareto, pareto_module
 from .pareto import Config
@@ -73,11 +71,9 @@ def spacecraft() -> Spacecraft:
 def base_case(p: dict[str, Any]) -> Case:
     """The free flyer on the reference configuration (rkf78 at ``adaptive_dt``,
     ``reference_tol``), final state recorded only."""
-    rw = rw_panels_parameters()
-    sc = spacecraft()
     grid = TimeGrid.from_horizon(p["adaptive_dt"], p["tf"], None)
-    return Case(sc, initial_state(rw, sc, np.zeros(3), np.zeros(3)), grid, None, inputs(rw, sc),
-                integrator="rkf78", tol=p["reference_tol"], name="pareto rw panels")
+    return multibody_case(rw_panels_parameters(), True, grid, integrator="rkf78", tol=p["reference_tol"],
+                          name="pareto rw panels")
 
 
 STUDY = pareto.Study(
