@@ -18,10 +18,9 @@ from .. import metrics
 from ..case import Case, TimeGrid
 from ..case.options import EngineOptions
 from .common import require
+from .compare_torque_analysis import MOTIONS
 from .floors import dt_exponent, floor_stats, require_roundoff_law, ulp_cases
 
-#: the two motions (as the scenario's cases)
-MOTIONS = ("orbiting", "at_rest")
 #: dt divisors of the floor ensemble: dt, dt/2, dt/4, dt/8
 FLOOR_REFINEMENTS = (1, 2, 4, 8)
 #: standard errors of the log-median difference allowed by the ensemble check
