@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from ..case import InitialState, Inputs
+from ..case import Case, InitialState, Inputs, TimeGrid
 from ..spacecraft import HingedPanel, Hub, ReactionWheel, Spacecraft
 from ..spacecraft.chain import HingedChain
 from ..spacecraft.description import check_inertia
@@ -131,6 +131,17 @@ def inputs(p: dict[str, Any], sc: Spacecraft, *, wheel_torques: bool = True) -> 
     return Inputs.build(len(sc.wheels), len(sc.panels), wheel_torque=p["rw_torque"] if wheel_torques else None)
 
 
+def multibody_case(p: dict[str, Any], with_panels: bool, grid: TimeGrid, r_CN_N=None, v_CN_N=None, gravity=None,
+                   **case_fields: Any) -> Case:
+    """The wheel-and-panel spacecraft of ``p`` (:func:`build_spacecraft`, panels when
+    ``with_panels``) as a case on ``grid``: :func:`initial_state` with the system CoM at
+    ``r_CN_N`` [m], ``v_CN_N`` [m/s] (default: at rest at the origin), ``gravity``, the wheel
+    torques of :func:`inputs`; ``case_fields``: the other :class:`~dyncompare.case.Case` fields."""
+    sc = build_spacecraft(p, with_panels)
+    r, v = (np.zeros(3) if x is None else x for x in (r_CN_N, v_CN_N))
+    return Case(sc, initial_state(p, sc, r, v), grid, gravity, inputs(p, sc), **case_fields)
+
+
 # ---------------------------------------------------------------------- hinged-chain arrays
 CHAIN_NAMES = ("array_px", "array_mx")  # order: chain hinged at +x, chain hinged at -x
 #: parameters of the hub with two arrays, each a chain of N segments (scenarioCompareFlexPanels)
@@ -166,6 +177,14 @@ def array_chains(p: dict[str, Any], n: int) -> tuple[HingedChain, HingedChain]:
 def chain_spacecraft(p: dict[str, Any], n: int) -> Spacecraft:
     """Hub (CoM at B) and the two ``n``-segment arrays (:func:`array_chains`)."""
     return Spacecraft(Hub(p["hub_mass"], np.diag(p["hub_inertia"])), chains=array_chains(p, n))
+
+
+def chain_case(p: dict[str, Any], n: int, grid: TimeGrid, **case_fields: Any) -> Case:
+    """The spacecraft of :func:`chain_spacecraft` (``n`` segments per array) as a free-floating
+    case on ``grid``: the system CoM at rest at the origin, attitude identity, ``omega0_B``;
+    ``case_fields``: the other :class:`~dyncompare.case.Case` fields."""
+    init = InitialState(np.zeros(3), np.zeros(3), omega_BN_B=p["omega0_B"])
+    return Case(chain_spacecraft(p, n), init, grid, **case_fields)
 
 
 def chain_natural_period(p: dict[str, Any], n: int) -> float:
