@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import threading
 from contextlib import contextmanager
 
 import matplotlib as mpl
@@ -60,12 +61,91 @@ def new_figure(nrows: int = 1, ncols: int = 1, figsize=None, **kwargs):
     return fig, ax
 
 
+#: SVG bytes of a figure's last render, kept on the figure (see :func:`figure_svg_bytes`)
+_SVG_ATTR = "_dyncompare_svg_bytes"
+#: one render at a time: the render swaps a module attribute of matplotlib for its duration
+_RENDER_LOCK = threading.RLock()
+#: the text-to-path converter of every SVG renderer made here (see :func:`_shared_text_to_path`)
+_TEXT_TO_PATH = None
+
+
 def figure_svg_bytes(fig) -> bytes:
-    """A matplotlib figure as deterministic SVG bytes (project style, fixed hash salt, no date)."""
+    """A matplotlib figure as deterministic SVG bytes (project style, fixed hash salt, no date).
+
+    The bytes are rendered once and kept on the figure: the results file and the notebook's
+    display (:func:`show`) get the same bytes from one render. Any change to the figure
+    after it (an artist set or added, a new size: matplotlib marks the figure *stale*) makes
+    the next call render again. Same bytes as ``fig.savefig(buf, format="svg")`` inside
+    :func:`project_style` (tests/test_plotting.py compares them), in about half the time.
+    """
+    cached = getattr(fig, _SVG_ATTR, None)
+    if cached is not None and not fig.stale:
+        return cached
+    data = _render_svg(fig)
+    setattr(fig, _SVG_ATTR, data)
+    # the render leaves the figure marked stale (savefig restores the layout engine and
+    # the dpi it changed); what it drew is what the figure is now
+    fig.stale = False
+    return data
+
+
+def _render_svg(fig) -> bytes:
     buf = io.BytesIO()
-    with project_style():
+    with _RENDER_LOCK, project_style(), _shared_text_to_path(), _layout_first(fig):
         fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
     return buf.getvalue()
+
+
+@contextmanager
+def _shared_text_to_path():
+    """Every renderer made inside converts text with one :class:`~matplotlib.textpath.TextToPath`.
+
+    With ``svg.fonttype = 'path'`` the SVG renderer measures and draws text through its own
+    converter, whose mathtext parser caches parses per converter; ``savefig`` makes three
+    renderers (two to measure the layout, one to draw), so each log axis' ``10^n`` tick label
+    was parsed three times per figure, about a fifth of a figure's render. The converter holds
+    nothing but caches (fonts, parses), so sharing it changes no byte.
+    """
+    global _TEXT_TO_PATH
+    from matplotlib import text as mtext
+
+    if _TEXT_TO_PATH is None:
+        _TEXT_TO_PATH = mtext.TextToPath()
+    original = mtext.TextToPath
+    mtext.TextToPath = lambda: _TEXT_TO_PATH  # what RendererBase.__init__ calls
+    try:
+        yield
+    finally:
+        mtext.TextToPath = original
+
+
+@contextmanager
+def _layout_first(fig):
+    """Run the figure's constrained layout, then let ``savefig`` draw once, without layout.
+
+    ``savefig`` of a figure with a layout engine draws it twice: a pass with drawing disabled
+    that runs the layout, then the pass that writes. This runs the layout alone, as that pass
+    would (an SVG renderer measures, at the 72 dpi vector formats use), and turns the engine
+    off for the writing pass, as ``savefig`` does; figure, canvas, dpi and engine are restored.
+    """
+    from matplotlib.backends.backend_svg import FigureCanvasSVG
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    engine = fig.get_layout_engine()
+    if not isinstance(engine, ConstrainedLayoutEngine) or not fig.axes:
+        yield
+        return
+    canvas, dpi = fig.canvas, fig.dpi
+    try:
+        FigureCanvasSVG(fig)  # the canvas savefig switches to (the layout measures with its renderer)
+        engine.execute(fig)
+        fig.dpi = dpi  # finding the renderer left the figure at 72 dpi
+        fig.set_layout_engine(None)
+        yield
+    finally:
+        fig.set_layout_engine(engine)
+        fig.canvas = canvas
+        fig.dpi = dpi
 
 
 def show(fig) -> None:
