@@ -40,9 +40,37 @@ def _panels():
     return fig, axes
 
 
-def test_same_bytes_as_a_plain_savefig():
-    fig, _ = _panels()
-    assert figure_svg_bytes(fig) == _plain_svg(_panels()[0])
+def _narrow_and_wide():
+    """Log axes within one decade (minor ticks labelled), over twenty decades (no minor ticks),
+    a log twin axis and a log axis with a locator of its own and ticks on the view's edges."""
+    from matplotlib.ticker import LogLocator
+
+    fig, axes = new_figure(ncols=3, figsize=(11.0, 4.0))
+    axes[0].loglog([2.2e3, 3e3, 8.7e3], [1.5, 2.5, 7.0], "s-")
+    axes[1].semilogy([0.0, 1.0, 2.0], [1e-19, 1e-9, 2.0], "o")
+    twin = axes[1].twinx()
+    twin.semilogy([0.0, 2.0], [3e-2, 40.0], color="C1")
+    axes[2].plot([1.0, 300.0], [1.0, 5e4])
+    axes[2].set_xscale("log")
+    axes[2].set_yscale("log")
+    axes[2].yaxis.set_major_locator(LogLocator(numticks=4))
+    axes[2].set_xlim(2.0, 1e3)  # a minor and a major tick on the edges of the view: drawn
+    axes[2].set_ylim(1.0, 1e5)
+    return fig
+
+
+@pytest.mark.parametrize("make", [lambda: _panels()[0], _narrow_and_wide], ids=["panels", "narrow-and-wide"])
+def test_same_bytes_as_a_plain_savefig(make):
+    fig = make()
+    assert figure_svg_bytes(fig) == _plain_svg(make())
+
+
+def test_log_locators_put_back_after_the_render():
+    fig = _narrow_and_wide()
+    before = [(t, t.locator) for ax in fig.axes for a in (ax.xaxis, ax.yaxis) for t in (a.major, a.minor)]
+    figure_svg_bytes(fig)
+    assert all(t.locator is loc for t, loc in before)
+    assert [type(loc).__name__ for _, loc in before].count("LogLocator") >= 8
 
 
 def test_same_bytes_without_a_layout_engine():

@@ -7,7 +7,9 @@ import threading
 from contextlib import contextmanager
 
 import matplotlib as mpl
+import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import LogLocator
 
 #: one colour per engine, used by every figure
 PALETTE = {
@@ -91,7 +93,7 @@ def figure_svg_bytes(fig) -> bytes:
 
 def _render_svg(fig) -> bytes:
     buf = io.BytesIO()
-    with _RENDER_LOCK, project_style(), _shared_text_to_path(), _layout_first(fig):
+    with _RENDER_LOCK, project_style(), _shared_text_to_path(), _log_ticks_in_view(fig), _layout_first(fig):
         fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
     return buf.getvalue()
 
@@ -117,6 +119,54 @@ def _shared_text_to_path():
         yield
     finally:
         mtext.TextToPath = original
+
+
+@contextmanager
+def _log_ticks_in_view(fig):
+    """For the render, the log axes' locators return only the ticks in view.
+
+    matplotlib's :class:`~matplotlib.ticker.LogLocator` gives ticks a decade or more beyond
+    the view, and the axis makes, updates and measures a tick for each (a dozen times per
+    render: layout, spines, shared-axis label placement) to draw only those in view: on the
+    Pareto figures' log axes about half the ticks. The log formatters label a tick from its
+    value and the view alone, so the ticks drawn, their labels and the bytes are the same.
+    Only matplotlib's own ``LogLocator`` is swapped (a copy of its state), and put back after.
+    """
+    swapped = []
+    seen = set()
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            for ticker in (axis.major, axis.minor):  # shared axes share their tickers
+                if id(ticker) in seen or type(ticker.locator) is not LogLocator:
+                    continue
+                seen.add(id(ticker))
+                swapped.append((ticker, ticker.locator))
+                ticker.locator = _InViewLogLocator.like(ticker.locator)
+    try:
+        yield
+    finally:
+        for ticker, locator in swapped:
+            ticker.locator = locator
+
+
+class _InViewLogLocator(LogLocator):
+    """A :class:`~matplotlib.ticker.LogLocator` returning only the ticks within the view
+    (and a relative 1e-6 beyond each end, more than the axis' own tolerance when it picks
+    the ticks to draw: a superset of those)."""
+
+    MARGIN = 1e-6
+
+    @classmethod
+    def like(cls, locator: LogLocator) -> "_InViewLogLocator":
+        """This locator with ``locator``'s state (base, subs, tick count, axis)."""
+        new = cls.__new__(cls)
+        new.__dict__.update(vars(locator))
+        return new
+
+    def __call__(self):
+        locs = np.asarray(super().__call__())
+        lo, hi = sorted(self.axis.get_view_interval())
+        return locs[(locs >= lo * (1.0 - self.MARGIN)) & (locs <= hi * (1.0 + self.MARGIN))]
 
 
 @contextmanager
