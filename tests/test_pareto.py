@@ -309,3 +309,25 @@ def test_flex_panels_times_basilisk_on_its_own_list_over_a_shorter_horizon():
     assert len(specs) == 2 * len(cs) and all(s["params"]["tf"] == 1.0 for s in specs)
     assert {s["engine"] for s in specs} == {"basilisk_bsm", "basilisk_mjscene"}
     assert len(pareto.basilisk_timed_configs(flex.STUDY, {**p, "basilisk_configs": "all"})) > len(cs)
+
+
+def test_frontier_figure_marks_each_frontier_point_once_in_order(reduced):
+    """The frontier panels' markers (one collection per run of one scheme) are the frontier's
+    points in its order, each in its scheme's colour, and the legend names each scheme once."""
+    from matplotlib.colors import to_rgba
+
+    from dyncompare.studies.pareto_figures import FLOOR, SCHEME_STYLE
+
+    summary, fig = reduced[0].summary, reduced[0].figures["frontier"]
+    for ax, engine in zip(fig.axes, ("bsm", "mujoco")):
+        front = summary["engines"][engine]["frontier_attitude"]["points"]
+        marks = [c for c in ax.collections if c.get_zorder() == 4]
+        xy = np.concatenate([c.get_offsets() for c in marks])
+        colours = [tuple(c.get_facecolor()[0]) for c in marks for _ in c.get_offsets()]
+        assert xy[:, 0].tolist() == [p["wall_s"] for p in front]
+        assert xy[:, 1].tolist() == [max(p["attitude_error_rad"], FLOOR) for p in front]
+        assert colours == [to_rgba(SCHEME_STYLE[p["scheme"]][0]) for p in front]
+        schemes = list(dict.fromkeys(p["scheme"] for p in front))
+        labels = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert [x for x in labels if x in {s[2] for s in SCHEME_STYLE.values()}] == \
+            [SCHEME_STYLE[s][2] for s in schemes]

@@ -16,6 +16,7 @@ Divergences and refusals are never drawn as results (no error exists for them). 
 
 from __future__ import annotations
 
+from itertools import groupby
 from typing import Any
 
 import numpy as np
@@ -100,10 +101,16 @@ def frontier_figure(summary: dict[str, Any], key: str):
             x = [r["wall_s"] for r in pts]
             y = semilogy_floor([r[key] for r in pts], FLOOR)
             ax.step(x, y, where="post", color="k", lw=1.0, alpha=0.7, zorder=2)
-            for r, xi, yi in zip(pts, x, y):
-                color, marker, label = SCHEME_STYLE[r["scheme"]]
-                ax.scatter([xi], [yi], s=44, marker=marker, color=color, edgecolors="k", linewidths=0.6, zorder=4,
+            # one collection per run of consecutive points of one scheme: the markers are
+            # drawn in the frontier's order as with one scatter per point, in fewer artists
+            start = 0
+            for scheme, run in groupby(r["scheme"] for r in pts):
+                n = len(list(run))
+                color, marker, label = SCHEME_STYLE[scheme]
+                ax.scatter(x[start:start + n], y[start:start + n], s=44, marker=marker, color=color, edgecolors="k",
+                           linewidths=0.6, zorder=4,
                            label=label if label not in ax.get_legend_handles_labels()[1] else None)
+                start += n
         _floor_line(ax, summary, engine, key)
         _finish(ax, ERROR[key][0] if engine == "bsm" else "", summary)
         ax.set_title(f"{LABELS[engine]}: frontier", fontsize=10)
