@@ -58,7 +58,7 @@ def test_sweep_capacity_needs_a_one_worker_rerun(monkeypatch):
     assert c["sweep_speedup"] == pytest.approx(1.25)
     assert c["sweep_speedup_of_ceiling"] == pytest.approx(1.0)
     note = pc.describe(c)
-    assert "1.25x as fast on 2 workers" in note and "100 %" in note
+    assert "1.25x as fast on 2 workers" in note and "already compiled" in note and "100 %" in note
     assert pc.describe(None) == ""
     unmeasured = {"n_threads": 2, "measured": False, "reason": "numba is disabled", "sweep_speedup": 1.0}
     assert "not measured: numba is disabled" in pc.describe(unmeasured)

@@ -178,6 +178,21 @@ def test_a_sweep_on_one_dask_worker_matches_the_in_process_one(tmp_path, tiny):
         assert err == in_process["error"][in_process["dt"].index(dt)]  # bit-identical across processes
 
 
+def test_two_workers_against_one_compare_runs_with_the_loops_compiled(tmp_path):
+    """On two workers with a one-worker re-run, the main size is re-run too, and the speedup
+    beside the machine's ceiling divides the two re-runs' wall times (the first sweep may
+    have compiled the loops, the re-runs load them)."""
+    pytest.importorskip("distributed")
+    result = sw.run(save_json=False, results_dir=tmp_path, n_workers=2, **{**TINY_ORBIT, "compare_workers": [1]})
+    wall = result.summary["wall_time_s_by_workers"]
+    assert set(wall) == {"2", "1", "2 (re-run)"}
+    cap = result.summary["wall_time_capacity"]
+    assert cap["n_threads"] == 2
+    assert cap["sweep_speedup"] == pytest.approx(wall["1"] / wall["2 (re-run)"])
+    if cap["measured"]:
+        assert cap["sweep_speedup_of_ceiling"] == pytest.approx(cap["sweep_speedup"] / cap["speedup"])
+
+
 def test_a_sweep_on_an_existing_scheduler(tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:

@@ -89,8 +89,9 @@ def measure(n_threads: int = 2, seconds: float = 0.25, trials: int = 3) -> dict[
 
 
 def beside_sweep(wall_by_workers: dict[str, float]) -> dict[str, Any] | None:
-    """A sweep timed on one worker and on ``n > 1`` (``{"1": wall_s, "2": wall_s, ...}``;
-    other keys, such as ``"in_process"``, ignored): its speedup from one to ``n`` workers
+    """A sweep timed on one worker and on ``n > 1`` (``{"1": wall_s, "2": wall_s, ...}``,
+    each timed with the loops already compiled; other keys, such as ``"in_process"``,
+    ignored): its speedup from one to ``n`` workers
     beside the machine's ceiling for ``n`` (:func:`measure`, run now: call it right after
     the sweeps). None without both timings."""
     sizes = sorted(int(k) for k in wall_by_workers if k.isdigit())
@@ -109,7 +110,8 @@ def describe(c: dict[str, Any] | None) -> str:
     if c is None:
         return ""
     n = c["n_threads"]
-    line = f"The sweep ran {c['sweep_speedup']:.2f}x as fast on {n} workers as on one. "
+    line = (f"With the loops already compiled (the re-runs), the sweep ran {c['sweep_speedup']:.2f}x as fast on {n} "
+            "workers as on one. ")
     if not c["measured"]:
         return line + f"The machine's ceiling was not measured: {c['reason']}."
     return line + (f"On this machine, at the time of the study, {n} copies of one compiled loop run at once in {n} "

@@ -1031,7 +1031,15 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
             by_workers[str(n)] = _timing_entry(oinfo)
             same = _same_states(results, other)
             identical = same if identical is None else identical and same
-    capacity = parallel_capacity.beside_sweep({k: v["sweep_wall_s"] for k, v in by_workers.items()})
+    walls = {k: v["sweep_wall_s"] for k, v in by_workers.items()}
+    main = str(info["workers"])
+    if "1" in walls and info["mode"] == "local_cluster" and info["workers"] > 1:
+        # the first sweep compiled the loops a fresh machine lacks; the one-worker re-run
+        # loaded them: the speedup compares the re-run at the main size with it
+        _, rinfo = execute(study, p, n_workers=info["workers"], scheduler=None)
+        by_workers[rerun_key(main)] = _timing_entry(rinfo)
+        walls[main] = rinfo["sweep_wall_s"]
+    capacity = parallel_capacity.beside_sweep(walls)
     t_compare = time.perf_counter()
     bsk_results = bsk_info = None
     bsk_reason = None if p["include_basilisk"] else "include_basilisk = False"
@@ -1093,6 +1101,11 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
         rs.add_json(f"{study.name}.json", summary)
         result.files = rs.commit()
     return result
+
+
+def rerun_key(workers: str) -> str:
+    """The ``by_workers`` key of the main size's timing re-run (after the others)."""
+    return f"{workers} (re-run)"
 
 
 def _timing_entry(info: dict[str, Any]) -> dict[str, Any]:

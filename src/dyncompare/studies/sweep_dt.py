@@ -678,7 +678,15 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
     summary["cluster_startup_s_by_workers"] = startup
     summary["task_compute_s_by_workers"] = compute
     summary["errors_identical_across_worker_counts"] = deterministic
-    capacity = parallel_capacity.beside_sweep(wall)
+    walls = dict(wall)
+    if "1" in wall and info["mode"] == "local_cluster" and info["workers"] > 1:
+        # the first sweep compiled the loops a fresh machine lacks; the one-worker re-run
+        # loaded them: the speedup compares a re-run at the main size with it
+        _, rinfo = execute(p, n_workers=info["workers"], scheduler=None, cases_dir=None)
+        key = f"{main_key} (re-run)"
+        wall[key], startup[key], compute[key] = rinfo["wall_time_s"], rinfo["startup_s"], rinfo["task_compute_s"]
+        walls[main_key] = rinfo["wall_time_s"]
+    capacity = parallel_capacity.beside_sweep(walls)
     if capacity is not None:
         summary["wall_time_capacity"] = capacity
     if note:
