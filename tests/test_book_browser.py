@@ -37,6 +37,7 @@ results.
 from __future__ import annotations
 
 import functools
+import html as html_lib
 import http.server
 import importlib.util
 import json
@@ -433,11 +434,26 @@ def page_defects(html_dir: Path, page: str, html: str) -> list[str]:
     return defects
 
 
+_ID_ATTR = re.compile(r"""<[a-zA-Z][^>]*?\sid\s*=\s*(?:"([^"]*)"|'([^']*)')""")
+_A_NAME = re.compile(r"""<a\s[^>]*?\bname\s*=\s*(?:"([^"]*)"|'([^']*)')""", re.I)
+
+
+@functools.lru_cache(maxsize=None)
+def file_ids(path: Path) -> frozenset[str]:
+    """The anchors of a built page: every ``id`` attribute and every ``<a name>``. A regular
+    expression over the file, not :func:`parse`: a chapter with inline SVG figures has some
+    300 000 elements, and the full parse of each target page took most of the link tests'
+    time (genindex: 346 s in a CI run). Files do not change during a test session."""
+    text = path.read_text()
+    found = {html_lib.unescape(a or b) for a, b in _ID_ATTR.findall(text)}
+    found |= {html_lib.unescape(a or b) for a, b in _A_NAME.findall(text)}
+    return frozenset(found)
+
+
 def broken_links(html_dir: Path, page: str, html: str) -> list[str]:
     """Internal links of a page to a missing file or a missing anchor."""
     doc = parse(html)
     broken = []
-    id_cache: dict[Path, set[str]] = {}
     for href in doc.links:
         target = _local_target(html_dir, page, href)
         if target is None:
@@ -449,7 +465,7 @@ def broken_links(html_dir: Path, page: str, html: str) -> list[str]:
             if path == html_dir / f"{page}.html":
                 ids = doc.ids
             else:
-                ids = id_cache.setdefault(path, parse(path.read_text()).ids)
+                ids = file_ids(path)
             if fragment not in ids:
                 broken.append(href)
     return sorted(set(broken))
