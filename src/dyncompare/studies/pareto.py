@@ -1037,7 +1037,7 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
         # the first sweep compiled the loops a fresh machine lacks; the one-worker re-run
         # loaded them: the speedup compares the re-run at the main size with it
         _, rinfo = execute(study, p, n_workers=info["workers"], scheduler=None)
-        by_workers[rerun_key(main)] = _timing_entry(rinfo)
+        by_workers[tasks.rerun_key(main)] = _timing_entry(rinfo)
         walls[main] = rinfo["sweep_wall_s"]
     capacity = parallel_capacity.beside_sweep(walls)
     t_compare = time.perf_counter()
@@ -1101,11 +1101,6 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
         rs.add_json(f"{study.name}.json", summary)
         result.files = rs.commit()
     return result
-
-
-def rerun_key(workers: str) -> str:
-    """The ``by_workers`` key of the main size's timing re-run (after the others)."""
-    return f"{workers} (re-run)"
 
 
 def _timing_entry(info: dict[str, Any]) -> dict[str, Any]:

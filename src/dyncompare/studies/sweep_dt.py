@@ -683,7 +683,7 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
         # the first sweep compiled the loops a fresh machine lacks; the one-worker re-run
         # loaded them: the speedup compares a re-run at the main size with it
         _, rinfo = execute(p, n_workers=info["workers"], scheduler=None, cases_dir=None)
-        key = f"{main_key} (re-run)"
+        key = tasks.rerun_key(main_key)
         wall[key], startup[key], compute[key] = rinfo["wall_time_s"], rinfo["startup_s"], rinfo["task_compute_s"]
         walls[main_key] = rinfo["wall_time_s"]
     capacity = parallel_capacity.beside_sweep(walls)

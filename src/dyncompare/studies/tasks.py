@@ -71,6 +71,12 @@ def assign_workers(specs: list[Spec], workers: list[str], group_of: Callable[[Sp
     return out
 
 
+def rerun_key(workers: str) -> str:
+    """The key, among a study's timings by worker count, of the main size's timing re-run
+    (run after the other sizes, with the loops compiled)."""
+    return f"{workers} (re-run)"
+
+
 def worker_id() -> str:
     """Who runs the current task: ``"<pid>:<thread name>"`` (one thread per worker, so a
     dask worker of either kind, or this process when the tasks run here)."""
