@@ -193,6 +193,16 @@ def test_two_workers_against_one_compare_runs_with_the_loops_compiled(tmp_path):
         assert cap["sweep_speedup_of_ceiling"] == pytest.approx(cap["sweep_speedup"] / cap["speedup"])
 
 
+def test_one_worker_against_two_also_compares_warm_runs(tmp_path):
+    """Main size 1, re-run on 2: the one-worker size is timed again (its first sweep may
+    have compiled the loops), and the speedup divides that re-run by the two-worker run."""
+    pytest.importorskip("distributed")
+    result = sw.run(save_json=False, results_dir=tmp_path, n_workers=1, **{**TINY_ORBIT, "compare_workers": [2]})
+    wall = result.summary["wall_time_s_by_workers"]
+    assert set(wall) == {"1", "2", "1 (re-run)"}
+    assert result.summary["wall_time_capacity"]["sweep_speedup"] == pytest.approx(wall["1 (re-run)"] / wall["2"])
+
+
 def test_a_sweep_on_an_existing_scheduler(tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:

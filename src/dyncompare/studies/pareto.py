@@ -1033,9 +1033,9 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
             identical = same if identical is None else identical and same
     walls = {k: v["sweep_wall_s"] for k, v in by_workers.items()}
     main = str(info["workers"])
-    if "1" in walls and info["mode"] == "local_cluster" and info["workers"] > 1:
-        # the first sweep compiled the loops a fresh machine lacks; the one-worker re-run
-        # loaded them: the speedup compares the re-run at the main size with it
+    if len([k for k in walls if k.isdigit()]) > 1 and info["mode"] == "local_cluster":
+        # the first sweep compiled the loops a fresh machine lacks, the re-runs at the other
+        # sizes loaded them: the main size is timed again so that every size compared is warm
         _, rinfo = execute(study, p, n_workers=info["workers"], scheduler=None)
         by_workers[tasks.rerun_key(main)] = _timing_entry(rinfo)
         walls[main] = rinfo["sweep_wall_s"]

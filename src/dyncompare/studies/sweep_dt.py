@@ -679,9 +679,9 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
     summary["task_compute_s_by_workers"] = compute
     summary["errors_identical_across_worker_counts"] = deterministic
     walls = dict(wall)
-    if "1" in wall and info["mode"] == "local_cluster" and info["workers"] > 1:
-        # the first sweep compiled the loops a fresh machine lacks; the one-worker re-run
-        # loaded them: the speedup compares a re-run at the main size with it
+    if len([k for k in wall if k.isdigit()]) > 1 and info["mode"] == "local_cluster":
+        # the first sweep compiled the loops a fresh machine lacks, the re-runs at the other
+        # sizes loaded them: the main size is timed again so that every size compared is warm
         _, rinfo = execute(p, n_workers=info["workers"], scheduler=None, cases_dir=None)
         key = tasks.rerun_key(main_key)
         wall[key], startup[key], compute[key] = rinfo["wall_time_s"], rinfo["startup_s"], rinfo["task_compute_s"]
