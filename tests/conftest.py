@@ -98,6 +98,7 @@ BY_MODULE = {
     "test_loop_cache": "engine",
     "test_workspace": "engine",
     "test_parallel_capacity": "engine",
+    "test_clock": "engine",
     "test_varmass_bsm": "physics",
     "test_varmass_mujoco": "physics",
     "test_pareto": "physics",

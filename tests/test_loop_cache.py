@@ -43,10 +43,10 @@ def _fixed_both(engine, tab, n_steps=300, h=0.05):
         if use_cache:
             run = loop_cache.cached_loop(fixed._fixed_loop, tab, tab.weights()[:1], True, rhs, pre, post)
             assert run is not None
-            status, n_rec, _ = run(*rest)
+            status, n_rec, _, _ = run(*rest)
         else:
             step = step_functions(tab, tab.weights()[:1], True, in_place=True)
-            status, n_rec, _ = fixed._fixed_loop(step, rhs, pre, post, *rest)
+            status, n_rec, _, _ = fixed._fixed_loop(step, rhs, pre, post, *rest)
         assert status == -1
         out.append(records[:n_rec].copy())
     return out

@@ -41,7 +41,10 @@ class Trajectory:
     mrp_switches : int
         MRP shadow switches made during the propagation (BSM).
     runtime_s : float
-        Wall time of the propagation alone [s].
+        Wall time of the propagation alone [s] (``time.perf_counter``), less the time the
+        thread waited for the GIL after the compiled loop returned (``extras
+        ["return_wait_s"]``; nonzero only beside another thread running Python, as in the
+        studies' thread workers: :mod:`dyncompare.integrator.clock`).
     extras : dict
         Engine-specific outputs (e.g. hub-origin position), arrays of length N.
     final : Trajectory or None
@@ -176,12 +179,13 @@ class Engine(ABC):
         tableau = scheme(case.integrator)
         names = self.state_names()  # for an error message; setup, outside the timed loop
         counts = None
+        timing: dict = {}
         if tableau.b_hat is None:
             extra = {} if pre_step is None else {"pre_step": pre_step}
             start = time.perf_counter()
             t_s, states, final, switches = propagate_fixed_step(
                 rhs, post_step, y0, h, n_steps, grid.record_every, args, compiled=compiled,
-                state_names=names, engine=self.name, scheme=tableau, **extra,
+                state_names=names, engine=self.name, scheme=tableau, timing=timing, **extra,
             )
         else:
             groups = self.norm_groups() if case.error_norm == "basilisk" else Engine.norm_groups(self)
@@ -194,15 +198,16 @@ class Engine(ABC):
                 tableau, rhs, pre_step, post_step, y0, h, n_steps, grid.record_every, args, rel_tol=case.tol,
                 abs_tol=case.tol, norm_groups=groups, relative_off=off,
                 project_trials=project, extrapolate=case.extrapolate, compiled=compiled,
-                state_names=names, engine=self.name,
+                state_names=names, engine=self.name, timing=timing,
             )
-        runtime = time.perf_counter() - start
+        runtime = time.perf_counter() - start - timing["return_wait_s"]
         traj = self.outputs(t_s, states, switches)
         if grid.record_every == 0:  # the one sample is the final state: the same outputs
             traj.final = traj.copy()
         else:
             traj.final = self.outputs(np.array([n_steps * h]), final[None, :], switches)
         traj.runtime_s = runtime
+        traj.extras["return_wait_s"] = timing["return_wait_s"]
         if counts is not None:
             traj.extras["step_counts"] = counts
         return traj

@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..jit import jit
+from .clock import monotonic_ns, return_wait_ns
 from .driver import (
     ArithmeticGuard,
     PropagationError,
@@ -195,11 +196,12 @@ def _adaptive_loop(step, rhs, pre_step, post_step, s, p, t0, y, macro_h, k_start
 
     Records ``y`` after every macro step whose count is a multiple of ``record_every``
     (0: never) into ``records[n_rec:]``; adds to ``counts`` = (rhs evaluations,
-    accepted, rejected). Returns ``(status, kind, n_recorded, post_step_total)``:
+    accepted, rejected). Returns ``(status, kind, n_recorded, post_step_total, end_ns)``:
     ``status`` -1 on success, else the 1-based failed macro step; ``kind`` 0 for a
     non-finite state, 1 for a step size that fell below ``h_min`` (then ``fail`` holds
     the time, the error ratio and the step size). ``project``: apply ``post_step`` to both
     trial solutions of every step, before the error test (its return value is not counted).
+    ``end_ns``: the monotonic clock as the loop returns (:mod:`.clock`).
     """
     n = y.shape[0]
     inv_p = 1.0 / p
@@ -230,17 +232,17 @@ def _adaptive_loop(step, rhs, pre_step, post_step, s, p, t0, y, macro_h, k_start
                 fail[0] = t
                 fail[1] = err
                 fail[2] = h_new
-                return k + 1, 1, n_rec, total
+                return k + 1, 1, n_rec, total, monotonic_ns()
             h = h_new
         total += post_step(y, args)
         for i in range(n):
             if not np.isfinite(y[i]):
-                return k + 1, 0, n_rec, total
+                return k + 1, 0, n_rec, total, monotonic_ns()
         if record_every > 0 and (k + 1) % record_every == 0:
             for i in range(n):
                 records[n_rec, i] = y[i]
             n_rec += 1
-    return -1, 0, n_rec, total
+    return -1, 0, n_rec, total, monotonic_ns()
 
 
 def propagate_adaptive(
@@ -265,6 +267,7 @@ def propagate_adaptive(
     state_names: list[str] | None = None,
     engine: str = "engine",
     progress: bool | None = None,
+    timing: dict | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, StepCounts]:
     """Propagate ``y0`` by ``n_macro`` adaptive macro steps of ``macro_h`` (module docstring).
 
@@ -312,6 +315,8 @@ def propagate_adaptive(
         Engine name, for error messages and the progress bar.
     progress : bool, optional
         As :func:`~dyncompare.integrator.propagate_fixed_step` (counted in macro steps).
+    timing : dict, optional
+        As :func:`~dyncompare.integrator.propagate_fixed_step`: receives ``return_wait_s``.
 
     Returns
     -------
@@ -377,7 +382,7 @@ def propagate_adaptive(
         pre = no_input.py_func if pre_step is None else pre_step
         guard = ArithmeticGuard(rhs, post_step)
         rhs, post_step = guard.rhs, guard.post_step
-    state = {"got": 0, "total": 0, "kind": 0}
+    state = {"got": 0, "total": 0, "kind": 0, "wait_ns": 0}
     if record_every > 0:
         records[0] = y
         state["got"] = 1
@@ -385,13 +390,16 @@ def propagate_adaptive(
     def run(k_start: int, k_stop: int) -> int:
         rest = (tab.stages, p, t0, y, macro_h, k_start, k_stop, record_every, args, rel_tols, abs_tol, bounds, h_min,
                 records, state["got"], work, sol, diff, counts, fail, bool(project_trials))
-        status, state["kind"], state["got"], done = (cached(*rest) if cached is not None
-                                                     else loop(step, rhs, pre, post_step, *rest))
+        status, state["kind"], state["got"], done, end_ns = (cached(*rest) if cached is not None
+                                                             else loop(step, rhs, pre, post_step, *rest))
+        state["wait_ns"] += return_wait_ns(end_ns)
         state["total"] += done
         return status
 
     status = run_in_chunks(run, n_macro, compiled=compiled, progress=progress, engine=engine)
     got, total = state["got"], state["total"]
+    if timing is not None:
+        timing["return_wait_s"] = state["wait_ns"] * 1e-9
     if status >= 0:
         cause = guard.cause() if guard else ""
         if state["kind"] == 1:

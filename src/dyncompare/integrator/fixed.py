@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..jit import jit
+from .clock import monotonic_ns, return_wait_ns
 from .driver import ArithmeticGuard, PropagationError, no_input, non_finite_message, run_in_chunks
 from .loop_cache import cached_loop
 from .step import step_functions
@@ -27,8 +28,9 @@ def _fixed_loop(step, rhs, pre_step, post_step, t0, y, h, k_start, k_stop, recor
     after every step whose count is a multiple of ``record_every`` (0: never) into
     ``records[n_rec:]``.
 
-    Returns ``(status, n_recorded, post_step_total)`` where ``status`` is -1 on success
-    or the index (1-based) of the first step whose state is not finite.
+    Returns ``(status, n_recorded, post_step_total, end_ns)`` where ``status`` is -1 on
+    success or the index (1-based) of the first step whose state is not finite, and
+    ``end_ns`` the monotonic clock as the loop returns (:mod:`.clock`).
     """
     n = y.shape[0]
     total = 0
@@ -39,12 +41,12 @@ def _fixed_loop(step, rhs, pre_step, post_step, t0, y, h, k_start, k_stop, recor
         total += post_step(y, args)
         for i in range(n):
             if not np.isfinite(y[i]):
-                return k + 1, n_rec, total
+                return k + 1, n_rec, total, monotonic_ns()
         if record_every > 0 and (k + 1) % record_every == 0:
             for i in range(n):
                 records[n_rec, i] = y[i]
             n_rec += 1
-    return -1, n_rec, total
+    return -1, n_rec, total, monotonic_ns()
 
 
 def propagate_fixed_step(
@@ -63,6 +65,7 @@ def propagate_fixed_step(
     progress: bool | None = None,
     scheme: ButcherTableau | str = RK4,
     pre_step=None,
+    timing: dict | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """Propagate ``y0`` by ``n_steps`` steps of ``h`` with ``scheme`` and return the records.
 
@@ -99,6 +102,11 @@ def propagate_fixed_step(
     pre_step : callable, optional
         ``pre_step(t, y, args)`` at the start of every step (compiled when ``compiled``);
         default: nothing.
+    timing : dict, optional
+        Receives ``return_wait_s``: the time [s] this thread waited, after the compiled
+        loop returned, before it ran Python again (the GIL, held by another thread;
+        :mod:`.clock`), summed over the loop's calls. A caller timing the propagation
+        subtracts it.
 
     Returns
     -------
@@ -138,16 +146,20 @@ def propagate_fixed_step(
     if record_every > 0:
         records[0] = y
         got = 1
-    state = {"got": got, "total": 0}
+    state = {"got": got, "total": 0, "wait_ns": 0}
 
     def run(k_start: int, k_stop: int) -> int:
         rest = (t0, y, h, k_start, k_stop, record_every, args, records, state["got"], work)
-        status, state["got"], done = cached(*rest) if cached is not None else loop(step, rhs, pre, post_step, *rest)
+        status, state["got"], done, end_ns = (cached(*rest) if cached is not None
+                                              else loop(step, rhs, pre, post_step, *rest))
+        state["wait_ns"] += return_wait_ns(end_ns)
         state["total"] += done
         return status
 
     status = run_in_chunks(run, n_steps, compiled=compiled, progress=progress, engine=engine)
     got, total = state["got"], state["total"]
+    if timing is not None:
+        timing["return_wait_s"] = state["wait_ns"] * 1e-9
     if status >= 0:
         raise PropagationError(non_finite_message(engine, status, t0 + status * h, y, state_names,
                                                   guard.cause() if guard else ""))

@@ -523,7 +523,8 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
     dict
         The spec plus ``status`` (``ok``, ``diverged``, ``refused``), ``message``,
         ``sigma_BN`` and ``r_BN_N`` (final, lists), ``wall_s`` (median) and
-        ``wall_trials_s``, ``warmup_s``, ``build_s``, ``rhs_evaluations``, ``accepted``,
+        ``wall_trials_s`` (each less its wait for the GIL after the compiled loop returned,
+        ``return_wait_trials_s``: :mod:`dyncompare.integrator.clock`), ``warmup_s``, ``build_s``, ``rhs_evaluations``, ``accepted``,
         ``rejected``, ``trials_identical``, ``pid``, ``worker`` (:func:`.tasks.worker_id`),
         ``task_wall_s``, and the CPU time of this task's thread during the warm-up and
         during the timed runs, ``warmup_cpu_s`` and ``runs_cpu_s`` (below the wall times
@@ -532,7 +533,7 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
     start = time.perf_counter()
     out: dict[str, Any] = {k: v for k, v in spec.items() if k != "params"}
     out.update(pid=os.getpid(), worker=tasks.worker_id(), host=os.uname().nodename, status="ok", message=None, wall_s=None,
-               wall_trials_s=[], warmup_s=0.0, warmup_cpu_s=0.0, runs_cpu_s=0.0, build_s=0.0, sigma_BN=None, r_BN_N=None, rhs_evaluations=None,
+               wall_trials_s=[], return_wait_trials_s=[], warmup_s=0.0, warmup_cpu_s=0.0, runs_cpu_s=0.0, build_s=0.0, sigma_BN=None, r_BN_N=None, rhs_evaluations=None,
                accepted=None, rejected=None, trials_identical=None)
     config = _config_of(spec)
     study = study_of(spec["module"])
@@ -570,7 +571,7 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
     uncounted = counts is None and config.adaptive  # Basilisk's adaptive integrators expose no counts
     out.update(
         sigma_BN=[float(v) for v in sigma], r_BN_N=[float(v) for v in r], wall_s=statistics.median(walls),
-        wall_trials_s=walls,
+        wall_trials_s=walls, return_wait_trials_s=[float(tr.extras.get("return_wait_s", 0.0)) for tr in trajectories],
         rhs_evaluations=None if uncounted else counts.rhs_evaluations if counts else stages * n,
         accepted=None if uncounted else counts.accepted if counts else n,
         rejected=None if uncounted else counts.rejected if counts else 0,
@@ -608,16 +609,17 @@ def _cost_breakdown(results: list[dict[str, Any]]) -> dict[str, Any]:
     per: dict[int, dict[str, float]] = {}
     for r in results:
         w = per.setdefault(r["worker"], {"compile_s": 0.0, "compile_cpu_s": 0.0, "build_s": 0.0, "runs_s": 0.0,
-                                      "runs_cpu_s": 0.0, "task_s": 0.0, "tasks": 0})
+                                      "runs_cpu_s": 0.0, "task_s": 0.0, "return_wait_s": 0.0, "tasks": 0})
         w["compile_s"] += r["warmup_s"]
         w["compile_cpu_s"] += r["warmup_cpu_s"]
         w["runs_cpu_s"] += r["runs_cpu_s"]
         w["build_s"] += r["build_s"]
         w["runs_s"] += sum(r["wall_trials_s"])
+        w["return_wait_s"] += sum(r["return_wait_trials_s"])
         w["task_s"] += r["task_wall_s"]
         w["tasks"] += 1
     total = {k: float(sum(w[k] for w in per.values()))
-             for k in ("compile_s", "compile_cpu_s", "build_s", "runs_s", "runs_cpu_s", "task_s")}
+             for k in ("compile_s", "compile_cpu_s", "build_s", "runs_s", "runs_cpu_s", "task_s", "return_wait_s")}
     sweep_runs = float(sum(sum(r["wall_trials_s"]) for r in results if r["role"] == "sweep"))
     return {**total, "sweep_runs_s": sweep_runs, "per_worker": {str(k): v for k, v in sorted(per.items())},
             "ideal_wall_s": float(max((w["compile_s"] + w["runs_s"] for w in per.values()), default=0.0))}
@@ -1077,7 +1079,9 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
     summary["harness"] = {
         "definition": "harness_s = study_wall_s - ideal_wall_s, ideal_wall_s = the largest compile_s + runs_s of "
                       "one worker (what the study would take with nothing but compiling and propagating); "
-                      "compare_workers re-runs and the Basilisk timing phase excluded; *_cpu_s: CPU time of the worker processes (below the "
+                      "compare_workers re-runs and the Basilisk timing phase excluded; runs_s is net of "
+                      "runs_return_wait_s, the timed runs' waits for the GIL after their compiled loops returned "
+                      "(which the study's wall time still holds); *_cpu_s: CPU time of the worker processes (below the "
                       "wall time when they waited for a core); load_average: the machine's 1-minute load average "
                       "at the start and at the end of the study",
         "load_average": [load_start, os.getloadavg()[0]],
@@ -1087,6 +1091,7 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
         "compile_s": info["compile_s"], "compile_cpu_s": info["compile_cpu_s"],
         "compile_critical_worker_s": critical["compile_s"], "runs_cpu_s": info["runs_cpu_s"],
         "runs_s": info["runs_s"], "runs_critical_worker_s": critical["runs_s"], "sweep_runs_s": info["sweep_runs_s"],
+        "runs_return_wait_s": info["return_wait_s"],
         "parts_s": {"validate": t0 - start, "cluster_startup": info["startup_s"],
                     "sweep_beyond_ideal": info["sweep_wall_s"] - info["ideal_wall_s"],
                     "cluster_teardown": info["teardown_s"],
