@@ -62,3 +62,18 @@ def test_sweep_capacity_needs_a_one_worker_rerun(monkeypatch):
     assert pc.describe(None) == ""
     unmeasured = {"n_threads": 2, "measured": False, "reason": "numba is disabled", "sweep_speedup": 1.0}
     assert "not measured: numba is disabled" in pc.describe(unmeasured)
+
+
+def test_sweep_capacity_from_the_sweeps_own_runs(monkeypatch):
+    """The runs' slowdown on n workers bounds the speedup: 10 s of runs on one worker that
+    take 12.5 s (summed) on two allow at most 1.6x; a sweep at 1.44x reached 90 % of it."""
+    monkeypatch.setattr(pc, "measure", lambda n: {"n_threads": n, "measured": True, "single_s": 1.0,
+                                                 "together_s": 1.0, "speedup": 2.0})
+    c = pc.beside_sweep({"1": 14.4, "2": 10.0}, {"1": 10.0, "2": 12.5, "in_process": 3.0})
+    assert c["runs_slowdown"] == pytest.approx(1.25)
+    assert c["propagation_ceiling"] == pytest.approx(1.6)
+    assert c["sweep_speedup_of_propagation_ceiling"] == pytest.approx(0.9)
+    note = pc.describe(c)
+    assert "1.25x as long on 2 workers" in note and "at most 1.60x" in note and "90 %" in note
+    assert "runs_slowdown" not in pc.beside_sweep({"1": 14.4, "2": 10.0})  # without the runs: no claim
+    assert "runs_slowdown" not in pc.beside_sweep({"1": 14.4, "2": 10.0}, {"2": 12.5})

@@ -88,12 +88,21 @@ def measure(n_threads: int = 2, seconds: float = 0.25, trials: int = 3) -> dict[
             "speedup": n_threads * t1 / tn, "iterations": n_iter}
 
 
-def beside_sweep(wall_by_workers: dict[str, float]) -> dict[str, Any] | None:
+def beside_sweep(wall_by_workers: dict[str, float],
+                 runs_by_workers: dict[str, float] | None = None) -> dict[str, Any] | None:
     """A sweep timed on one worker and on ``n > 1`` (``{"1": wall_s, "2": wall_s, ...}``,
     each timed with the loops already compiled; other keys, such as ``"in_process"``,
     ignored): its speedup from one to ``n`` workers
     beside the machine's ceiling for ``n`` (:func:`measure`, run now: call it right after
-    the sweeps). None without both timings."""
+    the sweeps). None without both timings.
+
+    ``runs_by_workers`` (the same keys): the sweep's own runs, each task's median run time
+    summed, at each size. Their ratio is what running ``n`` at once cost each run on this
+    machine for this work (memory and shared cores, which the compute-bound loop of
+    :func:`measure` does not feel), so ``n x runs[1] / runs[n]`` is the speedup the
+    propagations alone allow (``runs_slowdown``, ``propagation_ceiling``,
+    ``sweep_speedup_of_propagation_ceiling``); the rest is the harness's.
+    """
     sizes = sorted(int(k) for k in wall_by_workers if k.isdigit())
     if 1 not in sizes or sizes[-1] < 2:
         return None
@@ -102,6 +111,12 @@ def beside_sweep(wall_by_workers: dict[str, float]) -> dict[str, Any] | None:
     out["sweep_speedup"] = wall_by_workers["1"] / wall_by_workers[str(n)]
     if out["measured"]:
         out["sweep_speedup_of_ceiling"] = out["sweep_speedup"] / out["speedup"]
+    runs = runs_by_workers or {}
+    if runs.get("1", 0.0) > 0.0 and runs.get(str(n), 0.0) > 0.0:
+        out["runs_s"] = {"1": runs["1"], str(n): runs[str(n)]}
+        out["runs_slowdown"] = runs[str(n)] / runs["1"]
+        out["propagation_ceiling"] = n * runs["1"] / runs[str(n)]
+        out["sweep_speedup_of_propagation_ceiling"] = out["sweep_speedup"] / out["propagation_ceiling"]
     return out
 
 
@@ -114,7 +129,15 @@ def describe(c: dict[str, Any] | None) -> str:
             "workers as on one. ")
     if not c["measured"]:
         return line + f"The machine's ceiling was not measured: {c['reason']}."
-    return line + (f"On this machine, at the time of the study, {n} copies of one compiled loop run at once in {n} "
-                   f"threads finished {c['speedup']:.2f}x as fast as one alone ({c['single_s']:.3f} s alone, "
-                   f"{c['together_s']:.3f} s together): that is the most {n} workers can give here, and the sweep "
-                   f"reached {100 * c['sweep_speedup_of_ceiling']:.0f} % of it.")
+    line += (f"On this machine, at the time of the study, {n} copies of one compiled loop run at once in {n} "
+             f"threads finished {c['speedup']:.2f}x as fast as one alone ({c['single_s']:.3f} s alone, "
+             f"{c['together_s']:.3f} s together), and the sweep reached {100 * c['sweep_speedup_of_ceiling']:.0f} % "
+             "of that.")
+    if "runs_slowdown" in c:
+        r1, rn = c["runs_s"]["1"], c["runs_s"][str(n)]
+        line += (f" The sweep's own propagations each took {c['runs_slowdown']:.2f}x as long on {n} workers as on one "
+                 f"(each task's median run, summed: {r1:.2f} s on one worker, {rn:.2f} s on {n}). So for this work, "
+                 f"{n} workers can give at most {c['propagation_ceiling']:.2f}x here, and the sweep reached "
+                 f"{100 * c['sweep_speedup_of_propagation_ceiling']:.0f} % of that. The rest is the tasks' Python "
+                 "parts (building each case and engine, taking turns for the GIL) and the balance of the workers.")
+    return line

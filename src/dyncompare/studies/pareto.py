@@ -621,7 +621,8 @@ def _cost_breakdown(results: list[dict[str, Any]]) -> dict[str, Any]:
     total = {k: float(sum(w[k] for w in per.values()))
              for k in ("compile_s", "compile_cpu_s", "build_s", "runs_s", "runs_cpu_s", "task_s", "return_wait_s")}
     sweep_runs = float(sum(sum(r["wall_trials_s"]) for r in results if r["role"] == "sweep"))
-    return {**total, "sweep_runs_s": sweep_runs, "per_worker": {str(k): v for k, v in sorted(per.items())},
+    median_runs = float(sum(r["wall_s"] for r in results if r["wall_s"] is not None))
+    return {**total, "sweep_runs_s": sweep_runs, "median_runs_s": median_runs, "per_worker": {str(k): v for k, v in sorted(per.items())},
             "ideal_wall_s": float(max((w["compile_s"] + w["runs_s"] for w in per.values()), default=0.0))}
 
 
@@ -1034,6 +1035,7 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
             same = _same_states(results, other)
             identical = same if identical is None else identical and same
     walls = {k: v["sweep_wall_s"] for k, v in by_workers.items()}
+    runs = {k: v["median_runs_s"] for k, v in by_workers.items()}
     main = str(info["workers"])
     if len([k for k in walls if k.isdigit()]) > 1 and info["mode"] == "local_cluster":
         # the first sweep compiled the loops a fresh machine lacks, the re-runs at the other
@@ -1041,7 +1043,8 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
         _, rinfo = execute(study, p, n_workers=info["workers"], scheduler=None)
         by_workers[tasks.rerun_key(main)] = _timing_entry(rinfo)
         walls[main] = rinfo["sweep_wall_s"]
-    capacity = parallel_capacity.beside_sweep(walls)
+        runs[main] = rinfo["median_runs_s"]
+    capacity = parallel_capacity.beside_sweep(walls, runs)
     t_compare = time.perf_counter()
     bsk_results = bsk_info = None
     bsk_reason = None if p["include_basilisk"] else "include_basilisk = False"
@@ -1110,7 +1113,7 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
 
 def _timing_entry(info: dict[str, Any]) -> dict[str, Any]:
     return {k: info[k] for k in ("sweep_wall_s", "startup_s", "compile_s", "compile_cpu_s", "runs_s", "runs_cpu_s",
-                                 "task_s", "ideal_wall_s",
+                                 "median_runs_s", "task_s", "ideal_wall_s",
                                  "workers")}
 
 

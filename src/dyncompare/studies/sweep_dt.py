@@ -474,6 +474,8 @@ def execute(p: dict[str, Any], n_workers: int | None = None, scheduler: str | No
         raise RuntimeError(f"results without their reference: {sorted(collector.pending)}")
     info["task_compute_s"] = float(sum(r["task_wall_s"] for r in collector.results.values())
                                    + sum(r["task_wall_s"] for r in collector.refs.values()))
+    info["median_runs_s"] = float(sum(r["runtime_s"] for r in list(collector.results.values())
+                                      + list(collector.refs.values())))
     info["pids"] = sorted({r["pid"] for r in list(collector.results.values()) + list(collector.refs.values())})
     info["folders"] = collector.folders
     info["references"] = {f"{c}/{e}": {"dt_s": r["dt"], "n_steps": r["n_steps"], "runtime_s": r["runtime_s"],
@@ -655,6 +657,7 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
     wall = {main_key: info["wall_time_s"]}
     startup = {main_key: info["startup_s"]}
     compute = {main_key: info["task_compute_s"]}
+    runs = {main_key: info["median_runs_s"]}
     deterministic = None  # nothing compared yet
     note = None
     if p["scheduler"] is not None and p["compare_workers"]:
@@ -667,6 +670,7 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
             wall[str(n)] = oinfo["wall_time_s"]
             startup[str(n)] = oinfo["startup_s"]
             compute[str(n)] = oinfo["task_compute_s"]
+            runs[str(n)] = oinfo["median_runs_s"]
             same = all(other[k]["error"] == r["error"] for k, r in results.items())
             deterministic = same if deterministic is None else (deterministic and same)
     summary = summarize(p, results, info)
@@ -686,7 +690,8 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
         key = tasks.rerun_key(main_key)
         wall[key], startup[key], compute[key] = rinfo["wall_time_s"], rinfo["startup_s"], rinfo["task_compute_s"]
         walls[main_key] = rinfo["wall_time_s"]
-    capacity = parallel_capacity.beside_sweep(walls)
+        runs[main_key] = rinfo["median_runs_s"]
+    capacity = parallel_capacity.beside_sweep(walls, runs)
     if capacity is not None:
         summary["wall_time_capacity"] = capacity
     if note:
