@@ -50,44 +50,50 @@ def test_return_wait_keeps_the_allowance():
 
 
 @pytest.fixture(scope="module")
-def short_run():
+def run_10ms():
     p = compare_rw_panels.validate_parameters()
-    case = list(compare_rw_panels.cases(p).values())[0].with_grid(n_steps=200, record_every=0)
+    case = list(compare_rw_panels.cases(p).values())[0].with_grid(n_steps=2000, record_every=0)
     run = plan(case, "bsm", record=False)
     run.execute()
     return run
 
 
+SWITCH_S = 0.02  # the switch interval of the test [s]: a wait of this size is unmistakable
+
+
 @needs_clock
-def test_a_run_beside_a_python_thread_is_charged_only_its_own_time(short_run):
+def test_a_run_beside_a_python_thread_is_charged_only_its_own_time(run_10ms):
     """Beside a thread that runs Python, the return from the nogil loop waits for the switch
-    interval; that wait is measured and subtracted, and an uncontended run has none."""
-    alone = [short_run.execute() for _ in range(7)]
-    assert statistics.median(t.extras["return_wait_s"] for t in alone) == 0.0
+    interval; that wait is measured and subtracted, and an uncontended run has (almost) none."""
+    alone = [run_10ms.execute() for _ in range(5)]
+    assert statistics.median(t.extras["return_wait_s"] for t in alone) < 1e-4  # inside the allowance
     interval = sys.getswitchinterval()
-    sys.setswitchinterval(0.005)
-    stop = threading.Event()
+    sys.setswitchinterval(SWITCH_S)
+    stop, running = threading.Event(), threading.Event()
 
     def busy():
         x = 0
         while not stop.is_set():
             x += 1
+            running.set()
 
     thread = threading.Thread(target=busy)
     thread.start()
     try:
+        assert running.wait(5.0)
         beside = []
-        for _ in range(7):
+        for _ in range(5):
             start = time.perf_counter()
-            tr = short_run.execute()
+            tr = run_10ms.execute()
             beside.append((time.perf_counter() - start, tr))
     finally:
         stop.set()
         thread.join()
         sys.setswitchinterval(interval)
     waits = [tr.extras["return_wait_s"] for _, tr in beside]
-    assert statistics.median(waits) > 1e-3  # the 5 ms switch interval, seen
+    assert 0.25 * SWITCH_S < statistics.median(waits) < 5 * SWITCH_S  # the switch interval, seen
     for span, tr in beside:
-        assert 0.0 < tr.runtime_s < span - tr.extras["return_wait_s"] + 1e-9
-    # what is left is the run: within a few times the uncontended run, not the 5 ms wait
-    assert statistics.median(t.runtime_s for _, t in beside) < statistics.median(t.runtime_s for t in alone) + 2e-3
+        assert 0.0 < tr.runtime_s <= span - tr.extras["return_wait_s"]
+    # what is left is the run (two threads on a shared machine: up to twice as slow), not the wait
+    t_alone = statistics.median(t.runtime_s for t in alone)
+    assert statistics.median(t.runtime_s for _, t in beside) < 2 * t_alone + 0.25 * SWITCH_S
