@@ -13,8 +13,8 @@ compiled loop does before it returns, so the caller can tell how long it waited 
 loop's end and its own next statement (:func:`return_wait_ns`), and subtract that wait
 from the span. Returning itself (the GIL taken back uncontended, the result tuple boxed)
 costs 2-15 us here; :data:`RETURN_ALLOWANCE_NS` of it is kept in the runtime, so only a
-real wait is taken out and an uncontended run's time is unchanged. Interpreted (the reference path, or without numba) it is
-``time.perf_counter_ns`` itself.
+real wait is taken out and an uncontended run's time is unchanged. Interpreted (the
+reference path, or without numba) :func:`monotonic_ns` is ``time.perf_counter_ns`` itself.
 """
 
 from __future__ import annotations

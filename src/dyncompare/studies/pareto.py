@@ -524,8 +524,8 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
         The spec plus ``status`` (``ok``, ``diverged``, ``refused``), ``message``,
         ``sigma_BN`` and ``r_BN_N`` (final, lists), ``wall_s`` (median) and
         ``wall_trials_s`` (each less its wait for the GIL after the compiled loop returned,
-        ``return_wait_trials_s``: :mod:`dyncompare.integrator.clock`), ``warmup_s``, ``build_s``, ``rhs_evaluations``, ``accepted``,
-        ``rejected``, ``trials_identical``, ``pid``, ``worker`` (:func:`.tasks.worker_id`),
+        ``return_wait_trials_s``: :mod:`dyncompare.integrator.clock`), ``warmup_s``,
+        ``build_s``, ``rhs_evaluations``, ``accepted``, ``rejected``, ``trials_identical``, ``pid``, ``worker`` (:func:`.tasks.worker_id`),
         ``task_wall_s``, and the CPU time of this task's thread during the warm-up and
         during the timed runs, ``warmup_cpu_s`` and ``runs_cpu_s`` (below the wall times
         when the worker waited for a core).
