@@ -1021,30 +1021,12 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
     t0 = time.perf_counter()
     results, info = execute(study, p, scheduler=p["scheduler"])
     t_sweep = time.perf_counter()
-    by_workers = {("in_process" if info["mode"] == "in_process" else str(info["workers"])): _timing_entry(info)}
-    identical = None
-    note = None
-    if p["scheduler"] is not None and p["compare_workers"]:
-        note = "compare_workers skipped: the sweep ran on an external scheduler"
-    else:
-        for n in p["compare_workers"]:
-            if str(n) in by_workers:
-                continue
-            other, oinfo = execute(study, p, n_workers=n, scheduler=None)
-            by_workers[str(n)] = _timing_entry(oinfo)
-            same = _same_states(results, other)
-            identical = same if identical is None else identical and same
-    walls = {k: v["sweep_wall_s"] for k, v in by_workers.items()}
-    runs = {k: v["median_runs_s"] for k, v in by_workers.items()}
-    main = str(info["workers"])
-    if len([k for k in walls if k.isdigit()]) > 1 and info["mode"] == "local_cluster":
-        # the first sweep compiled the loops a fresh machine lacks, the re-runs at the other
-        # sizes loaded them: the main size is timed again so that every size compared is warm
-        _, rinfo = execute(study, p, n_workers=info["workers"], scheduler=None)
-        by_workers[tasks.rerun_key(main)] = _timing_entry(rinfo)
-        walls[main] = rinfo["sweep_wall_s"]
-        runs[main] = rinfo["median_runs_s"]
-    capacity = parallel_capacity.beside_sweep(walls, runs)
+    timings, warm, identical, note = tasks.compare_worker_counts(
+        lambda n: execute(study, p, n_workers=n, scheduler=None), info, p["compare_workers"], p["scheduler"],
+        lambda other: _same_states(results, other))
+    by_workers = {k: _timing_entry(v) for k, v in timings.items()}
+    capacity = parallel_capacity.beside_sweep({k: v["sweep_wall_s"] for k, v in warm.items()},
+                                              {k: v["median_runs_s"] for k, v in warm.items()})
     t_compare = time.perf_counter()
     bsk_results = bsk_info = None
     bsk_reason = None if p["include_basilisk"] else "include_basilisk = False"

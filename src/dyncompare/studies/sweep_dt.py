@@ -653,45 +653,20 @@ def run(save_json: bool = True, results_dir=None, **params: Any) -> ScenarioResu
     out_dir = resolve_results_dir(p["results_dir"])
     cases_dir = out_dir / CASES_DIR if save_json else None
     results, info = execute(p, cases_dir=cases_dir, scheduler=p["scheduler"])
-    main_key = "in_process" if info["mode"] == "in_process" else str(info["workers"])
-    wall = {main_key: info["wall_time_s"]}
-    startup = {main_key: info["startup_s"]}
-    compute = {main_key: info["task_compute_s"]}
-    runs = {main_key: info["median_runs_s"]}
-    deterministic = None  # nothing compared yet
-    note = None
-    if p["scheduler"] is not None and p["compare_workers"]:
-        note = "compare_workers skipped: the sweep ran on an external scheduler"
-    else:
-        for n in p["compare_workers"]:
-            if str(n) in wall:
-                continue
-            other, oinfo = execute(p, n_workers=n, scheduler=None, cases_dir=None)
-            wall[str(n)] = oinfo["wall_time_s"]
-            startup[str(n)] = oinfo["startup_s"]
-            compute[str(n)] = oinfo["task_compute_s"]
-            runs[str(n)] = oinfo["median_runs_s"]
-            same = all(other[k]["error"] == r["error"] for k, r in results.items())
-            deterministic = same if deterministic is None else (deterministic and same)
+    timings, warm, deterministic, note = tasks.compare_worker_counts(
+        lambda n: execute(p, n_workers=n, scheduler=None, cases_dir=None), info, p["compare_workers"],
+        p["scheduler"], lambda other: all(other[k]["error"] == r["error"] for k, r in results.items()))
     summary = summarize(p, results, info)
     summary["execution"] = {
         "mode": info["mode"], "workers": info["workers"], "scheduler": p["scheduler"], "worker_pids": info["pids"],
         "n_tasks": len(info["folders"]), "threads_per_worker": 1,
     }
-    summary["wall_time_s_by_workers"] = wall
-    summary["cluster_startup_s_by_workers"] = startup
-    summary["task_compute_s_by_workers"] = compute
+    summary["wall_time_s_by_workers"] = {k: v["wall_time_s"] for k, v in timings.items()}
+    summary["cluster_startup_s_by_workers"] = {k: v["startup_s"] for k, v in timings.items()}
+    summary["task_compute_s_by_workers"] = {k: v["task_compute_s"] for k, v in timings.items()}
     summary["errors_identical_across_worker_counts"] = deterministic
-    walls = dict(wall)
-    if len([k for k in wall if k.isdigit()]) > 1 and info["mode"] == "local_cluster":
-        # the first sweep compiled the loops a fresh machine lacks, the re-runs at the other
-        # sizes loaded them: the main size is timed again so that every size compared is warm
-        _, rinfo = execute(p, n_workers=info["workers"], scheduler=None, cases_dir=None)
-        key = tasks.rerun_key(main_key)
-        wall[key], startup[key], compute[key] = rinfo["wall_time_s"], rinfo["startup_s"], rinfo["task_compute_s"]
-        walls[main_key] = rinfo["wall_time_s"]
-        runs[main_key] = rinfo["median_runs_s"]
-    capacity = parallel_capacity.beside_sweep(walls, runs)
+    capacity = parallel_capacity.beside_sweep({k: v["wall_time_s"] for k, v in warm.items()},
+                                              {k: v["median_runs_s"] for k, v in warm.items()})
     if capacity is not None:
         summary["wall_time_capacity"] = capacity
     if note:

@@ -77,6 +77,59 @@ def rerun_key(workers: str) -> str:
     return f"{workers} (re-run)"
 
 
+def compare_worker_counts(sweep_at: Callable[[int], tuple[Any, dict[str, Any]]], first: dict[str, Any],
+                          compare_workers: list[int], scheduler: str | None,
+                          same: Callable[[Any], bool]) -> tuple[dict[str, dict], dict[str, dict], bool | None, str | None]:
+    """A study's sweep re-run at each ``compare_workers`` size, for its wall time.
+
+    Parameters
+    ----------
+    sweep_at : callable
+        ``sweep_at(n) -> (results, info)``: the whole sweep on a ``LocalCluster`` of ``n``
+        workers.
+    first : dict
+        The run info of the study's own sweep (``mode``, ``workers``).
+    compare_workers : list of int
+        The sizes to compare (one already run is skipped).
+    scheduler : str or None
+        The study's scheduler: with one, nothing is re-run (the sizes are not ours to set).
+    same : callable
+        ``same(results)``: whether a re-run's results equal the first sweep's.
+
+    Returns
+    -------
+    timings : dict
+        Run info by size (``"in_process"`` or the worker count), the first sweep's first;
+        when sizes were compared on a ``LocalCluster``, the main size once more under
+        :func:`rerun_key`: the first sweep compiled the loops a fresh machine lacks, the
+        re-runs at the other sizes loaded them, so the main size is timed again.
+    warm : dict
+        Run info by size, each timed with the loops compiled (the re-run for the main size).
+    identical : bool or None
+        Every re-run gave the first sweep's results (None: nothing re-run).
+    note : str or None
+        Why nothing was compared, if so.
+    """
+    main = "in_process" if first["mode"] == "in_process" else str(first["workers"])
+    timings = {main: first}
+    identical = None
+    note = None
+    if scheduler is not None and compare_workers:
+        note = "compare_workers skipped: the sweep ran on an external scheduler"
+    else:
+        for n in compare_workers:
+            if str(n) in timings:
+                continue
+            other, info = sweep_at(n)
+            timings[str(n)] = info
+            identical = same(other) if identical is None else identical and same(other)
+    warm = dict(timings)
+    if len([k for k in timings if k.isdigit()]) > 1 and first["mode"] == "local_cluster":
+        _, info = sweep_at(first["workers"])
+        timings[rerun_key(main)] = warm[main] = info
+    return timings, warm, identical, note
+
+
 def worker_id() -> str:
     """Who runs the current task: ``"<pid>:<thread name>"`` (one thread per worker, so a
     dask worker of either kind, or this process when the tasks run here)."""
