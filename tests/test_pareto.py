@@ -331,3 +331,30 @@ def test_frontier_figure_marks_each_frontier_point_once_in_order(reduced):
         labels = [t.get_text() for t in ax.get_legend().get_texts()]
         assert [x for x in labels if x in {s[2] for s in SCHEME_STYLE.values()}] == \
             [SCHEME_STYLE[s][2] for s in schemes]
+
+
+def test_log_axes_minor_ticks_at_2_and_5_of_each_decade(reduced):
+    """Every log axis of the Pareto figures spanning one to ten decades draws its minor ticks
+    at 2 and 5 of each decade, unlabelled; narrower and wider ones keep matplotlib's default
+    (``subs='auto'``). Checked on the ticks the axes draw after a render."""
+    from dyncompare.plotting import figure_svg_bytes
+    from dyncompare.studies.pareto_figures import MINOR_SUBS
+
+    thinned = 0
+    for name, fig in reduced[0].figures.items():
+        figure_svg_bytes(fig)
+        for ax in fig.axes:
+            for axis, view in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+                if axis.get_scale() != "log":
+                    continue
+                lo, hi = sorted(view)
+                if not 1.0 < np.log10(hi / lo) <= 10.0:
+                    assert axis.get_minor_locator()._subs == "auto", name
+                    continue
+                minors = np.asarray(axis.get_minor_locator()())
+                minors = minors[(minors >= lo) & (minors <= hi)]
+                mantissa = np.round(minors / 10.0 ** np.floor(np.log10(minors) + 1e-12), 9)
+                assert minors.size > 0 and set(mantissa) <= set(MINOR_SUBS), (name, mantissa)
+                assert all(t.get_text() == "" for t in axis.get_minorticklabels()), name
+                thinned += 1
+    assert thinned >= 5
