@@ -62,6 +62,7 @@ from ..engines import PlannedRun, Trajectory
 from ..runner import plan
 from ..scenarios.common import kepler_truth, orbit_elements
 from ..scenarios.registry import SCENARIOS
+from .run_cache import CachedRun
 
 __all__ = [
     "BASILISK_INSTALL_HINT",
@@ -90,6 +91,8 @@ __all__ = [
     "mujoco_roundoff_floor",
     "pair_differences",
     "basilisk_runs",
+    "basilisk_engines",
+    "cache_note",
     "random_parameter_set",
     "reference_figure",
     "run_case",
@@ -256,11 +259,15 @@ def basilisk_runs(case: Case) -> dict[str, PlannedRun]:
     (``spacecraft.Spacecraft``; ``pointMassTranslationalOnly`` for a point mass; chains as
     ``nHingedRigidBodyStateEffector``), ``"mujoco"`` (``MJScene``; the slide-joint body for a
     point mass) and, with chains, ``"ndof"`` (chains as ``spinningBodyNDOFStateEffector``)."""
-    runs = {"bsm": plan(case, "basilisk_nhinged" if case.spacecraft.chains else "basilisk_bsm"),
-            "mujoco": plan(case, "basilisk_mjscene")}
+    return {k: plan(case, engine) for k, engine in basilisk_engines(case).items()}
+
+
+def basilisk_engines(case: Case) -> dict[str, str]:
+    """The runner's engine name of each of :func:`basilisk_runs`' keys for ``case``."""
+    engines = {"bsm": "basilisk_nhinged" if case.spacecraft.chains else "basilisk_bsm", "mujoco": "basilisk_mjscene"}
     if case.spacecraft.chains:
-        runs["ndof"] = plan(case, "basilisk_ndof")
-    return runs
+        engines["ndof"] = "basilisk_ndof"
+    return engines
 
 
 def chain_window(case: Case, full: bool) -> tuple[Case, str | None]:
@@ -421,6 +428,10 @@ class CaseResult:
         Whether MJScene ran in this process (else in a worker subprocess).
     window_note : str or None
         Why a chain case runs on a shorter window than its scenario's (None otherwise).
+    basilisk_cached : dict
+        Trajectory key -> when the run that wrote it ended (UTC), for each Basilisk
+        trajectory read from :mod:`.run_cache` (its runtime is that run's); empty when
+        every Basilisk engine ran here.
     """
 
     scenario: str
@@ -437,6 +448,7 @@ class CaseResult:
     runtime_s: dict = field(default_factory=dict)
     mjscene_in_process: bool = True
     window_note: str | None = None
+    basilisk_cached: dict = field(default_factory=dict)
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -501,6 +513,8 @@ class CaseResult:
         }
         if self.window_note is not None:
             out["window_note"] = self.window_note
+        if self.basilisk_cached:
+            out["basilisk_read_from_cache"] = dict(self.basilisk_cached)
         if self.mujoco_floor is not None:
             out["mujoco_roundoff_floor_rad"] = float(np.max(self.mujoco_floor[: self.n_grid]))
         return out
@@ -567,16 +581,18 @@ def run_case(scenario: str, regime: str | None = None, *, horizon_s: float | Non
         case, note = chain_window(case, full=horizon_s is None)
     elif horizon_s is not None:
         case = with_horizon(case, horizon_s)
-    bsk = basilisk_runs(case)
+    bsk = {k: CachedRun(case, engine) for k, engine in basilisk_engines(case).items()}
     runs = {"bsm": plan(case, "bsm"), "mujoco": plan(case, "mujoco"), "basilisk_bsm": bsk["bsm"],
             "basilisk_mjscene": bsk["mujoco"], **({"basilisk_ndof": bsk["ndof"]} if "ndof" in bsk else {})}
     in_process = _adapter().mjscene_in_process()
 
-    tr, runtime, n_grid = {}, {}, None
+    tr, runtime, n_grid, cached = {}, {}, None, {}
     for key, run in runs.items():
         start = time.perf_counter()
         traj = run.execute()
         wall = time.perf_counter() - start
+        if "cache_written_utc" in traj.extras:
+            cached[key] = traj.extras["cache_written_utc"]
         runtime[key] = float(traj.runtime_s) if math.isfinite(traj.runtime_s) else wall
         n_grid = traj.n_samples if n_grid is None else n_grid
         if traj.n_samples != n_grid:
@@ -590,7 +606,7 @@ def run_case(scenario: str, regime: str | None = None, *, horizon_s: float | Non
         shown["window_s"] = float(case.grid.n_steps * case.grid.h)
     g = case.grid
     return CaseResult(scenario, regime, shown, params, float(g.dt), int(g.n_steps), int(g.record_every), orbiting, tr,
-                      int(n_grid), floor, runtime, in_process, note)
+                      int(n_grid), floor, runtime, in_process, note, cached)
 
 
 def run_cases(cases=CASES, *, horizon_s: float | None = None, overrides: dict | None = None,
@@ -906,12 +922,31 @@ def _plot_attitude_floor(result: CaseResult):
     return fig
 
 
+def cache_note(results: list[CaseResult]) -> str | None:
+    """A sentence naming the cases whose Basilisk trajectories were read from
+    :mod:`.run_cache` (None when every Basilisk engine ran here)."""
+    from . import run_cache  # noqa: PLC0415
+
+    read = [r for r in results if r.basilisk_cached]
+    if not read:
+        return None
+    n = sum(len(r.basilisk_cached) for r in read)
+    written = sorted({w for r in read for w in r.basilisk_cached.values()})
+    span = written[0] if len(written) == 1 else f"{written[0]} to {written[-1]}"
+    return (f"**Basilisk's trajectories read from the cache:** {n} of this table's Basilisk runs "
+            f"({len(read)} of {len(results)} cases: {', '.join(r.label for r in read)}) were not run again but "
+            f"read from `{run_cache.cache_dir()}`, written by runs that ended {span} (UTC) with the same Basilisk "
+            f"version, the same case and the same dyncompare sources (the file name is a SHA-256 of all of them). "
+            f"Their per-step times are those runs'. `{run_cache.CACHE_ENV}=off` runs every Basilisk engine again.")
+
+
 def summary(results: list[CaseResult]) -> dict[str, Any]:
     """A JSON-able summary of cases: per case its :meth:`CaseResult.metrics` and tolerance
     failures, plus the tolerance constants and the Basilisk version."""
     B = _adapter()
     return {
         "basilisk_version": B.BASILISK_VERSION,
+        "basilisk_trajectories_read_from_cache": sum(len(r.basilisk_cached) for r in results),
         "tolerances": {
             "bsm_attitude_rad": BSM_ATTITUDE_TOL_RAD,
             "bsm_wheel_speed_radps": BSM_WHEEL_SPEED_TOL_RADPS,
