@@ -242,3 +242,216 @@ def _minor_ticks_at_2_and_5(fig) -> None:
             if (axis.get_scale() == "log" and type(axis.get_minor_locator()) is LogLocator and lo > 0
                     and 1.0 < np.log10(hi / lo) <= 10.0):
                 axis.set_minor_locator(LogLocator(subs=MINOR_SUBS))
+
+
+# ----------------------------------------------------------------------------- tables
+def _e(v) -> str:
+    from ..reporting import significant
+
+    return "-" if v is None else significant(v)
+
+
+def config_label(r: dict[str, Any]) -> str:
+    """``rk4 dt=0.1 s`` / ``rkf45 tol=1e-08`` of a row or frontier point."""
+    return f"{r['scheme']} tol={r['tol']:g}" if r.get("tol") is not None else f"{r['scheme']} dt={r['dt_s']:g} s"
+
+
+def cheapest_table(summary: dict[str, Any]) -> str:
+    """Per accuracy level: the cheapest configuration of each engine reaching it."""
+    from ..reporting import markdown_table
+
+    e = summary["engines"]
+    rows = []
+    for b, m in zip(e["bsm"]["cheapest_at_accuracy"], e["mujoco"]["cheapest_at_accuracy"]):
+        if b["scheme"] is None and m["scheme"] is None:
+            continue
+        cells = [f"{b['level']:.0e}"]
+        for x in (b, m):
+            cells += ["not reached", "-", "-"] if x["scheme"] is None else \
+                [config_label(x), _e(x["wall_s"]), _e(x["attitude_error_rad"])]
+        rows.append(cells)
+    return markdown_table(["attitude error at most [rad]", "BSM: cheapest", "wall [s]", "error [rad]",
+                           "MuJoCo: cheapest", "wall [s]", "error [rad]"], rows)
+
+
+def frontier_table(summary: dict[str, Any], block: str = "frontier_attitude") -> str:
+    """The frontier points of each engine, cheapest first."""
+    from ..reporting import markdown_table
+
+    key = "attitude_error_rad" if block == "frontier_attitude" else "position_error_m"
+    rows = []
+    for engine, e in summary["engines"].items():
+        for pt in e[block]["points"]:
+            rows.append([ENGINE_SHORT[engine], config_label(pt), _e(pt["wall_s"]), _e(pt[key]), pt["rhs_evaluations"]])
+    unit = "rad" if key == "attitude_error_rad" else "m"
+    return markdown_table(["engine", "frontier point", "wall [s]", f"error [{unit}]", "rhs evaluations"], rows)
+
+
+def basilisk_table(summary: dict[str, Any]) -> str:
+    """Our errors beside Basilisk's published figures, with the rule applied to each."""
+    from ..reporting import markdown_table
+
+    rows = []
+    for c in summary["basilisk_comparison"]:
+        rel = c["relative_difference"]
+        rows.append([config_label(c), ENGINE_SHORT[c["engine"]], _e(c["ours_rad"]), _e(c["basilisk_rad"]),
+                     "-" if rel is None else f"{100 * rel:+.2f} %", f"{100 * c['tolerance']:g} %",
+                     ("yes" if c["within"] else "NO") if c["compared"] else "not held", c["reason"], c["source"]])
+    return markdown_table(["configuration", "engine", "ours [rad]", "[Basilisk] [rad]", "ours/[Basilisk] - 1",
+                           "tolerance", "within", "rule", "source of [Basilisk]"], rows)
+
+
+def orders_table(summary: dict[str, Any]) -> str:
+    """Fitted orders: asymptotic (checked), over every point (Basilisk's way), Basilisk's."""
+    from ..reporting import markdown_table
+
+    theirs = summary["basilisk"].get("fitted_orders", {})
+    rows = []
+    for engine, e in summary["engines"].items():
+        for s, f in e["fitted_orders"].items():
+            rows.append([s, ENGINE_SHORT[engine], f["formal_order"], _e(f["order"]),
+                         ", ".join(f"{d:g}" for d in f["fit_dt"]), _e(f["order_all_points"]),
+                         _e(theirs.get(s)) if engine == "bsm" else "-"])
+    return markdown_table(["scheme", "engine", "formal order", "fitted order (smallest steps)", "fit steps [s]",
+                           "fitted over every point", "[Basilisk] over every point"], rows)
+
+
+def _near_floor(summary, engine, err) -> bool:
+    e = summary["engines"][engine]
+    return err is not None and err <= e["floor_margin"] * e["reference_floor_attitude_rad"]
+
+
+def _err_cell(summary, engine, err) -> str:
+    return _e(err) + (" (near floor)" if _near_floor(summary, engine, err) else "")
+
+
+def variants_table(summary: dict[str, Any]) -> str:
+    """Each adaptive point with Basilisk's semantics and the two alternatives; errors within
+    the study's floor margin x the reference floor are marked (their ratios measure the reference)."""
+    from ..reporting import markdown_table
+
+    rows = []
+    for engine, e in summary["engines"].items():
+        for v in e["variant_shift"]:
+            cells = [ENGINE_SHORT[engine], v["scheme"], f"{v['tol']:g}"]
+            base = v["basilisk"]
+            cells += [_err_cell(summary, engine, base["attitude_error_rad"]), base["rhs_evaluations"]]
+            for name in ("extrapolate", "components"):
+                x = v.get(name)
+                if x is None:
+                    cells += ["same as Basilisk's" if name == "components" and engine == "mujoco" else "-", "-"]
+                elif x["status"] != "ok":
+                    cells += [x["status"], "-"]
+                else:
+                    cells += [f"{_err_cell(summary, engine, x['attitude_error_rad'])} (x{_e(x.get('error_ratio'))})",
+                              f"{x['rhs_evaluations']} (x{_e(x.get('evaluations_ratio'))})"]
+            rows.append(cells)
+    return markdown_table(["engine", "scheme", "tol", "Basilisk: error [rad]", "evaluations",
+                           "extrapolate: error (ratio)", "evaluations (ratio)", "components: error (ratio)",
+                           "evaluations (ratio)"], rows)
+
+
+def variants_text(summary: dict[str, Any]) -> str:
+    """What the two options do to the adaptive points, from the points above the floor margin:
+    the range of error and evaluation ratios, and the BSM with one norm per component beside
+    MuJoCo (which groups per component)."""
+    lines = []
+    above = {}
+    for engine, e in summary["engines"].items():
+        for name in ("extrapolate", "components"):
+            pts = [(v, v[name]) for v in e["variant_shift"] if v.get(name) and "error_ratio" in v[name]
+                   and not _near_floor(summary, engine, v["basilisk"]["attitude_error_rad"])
+                   and not _near_floor(summary, engine, v[name]["attitude_error_rad"])]
+            above[(engine, name)] = pts
+            if not pts:
+                continue
+            r = sorted(x["error_ratio"] for _, x in pts)
+            n = sorted(x["evaluations_ratio"] for _, x in pts)
+            cost = ("exactly the same evaluations" if n[0] == n[-1] == 1.0 else
+                    f"{n[0]:.3g} to {n[-1]:.3g} times the evaluations")
+            what = "propagating the higher-order solution" if name == "extrapolate" else "one error norm per component"
+            lines.append(f"- **{ENGINE_SHORT[engine]}, {what}** ({len(pts)} points above the floor margin): the error "
+                         f"changes by a factor {r[0]:.2g} to {r[-1]:.2g} (median {r[len(r) // 2]:.2g}), with {cost}.")
+    mj = {(v["scheme"], v["tol"]): v["basilisk"] for v in summary["engines"]["mujoco"]["variant_shift"]}
+    pairs = [(v["basilisk"], x, mj.get((v["scheme"], v["tol"]))) for v, x in above.get(("bsm", "components"), [])]
+    pairs = [(b, x, m) for b, x, m in pairs if m and m["attitude_error_rad"]
+             and not _near_floor(summary, "mujoco", m["attitude_error_rad"])]
+    if pairs:
+        d = [abs(x["attitude_error_rad"] / m["attitude_error_rad"] - 1.0) for _, x, m in pairs]
+        g = [abs(b["attitude_error_rad"] / m["attitude_error_rad"] - 1.0) for b, _, m in pairs]
+        lines.append(f"- **BSM beside MuJoCo** (whose norm is per component), {len(pairs)} points: with one norm per "
+                     f"component the BSM's errors are within {100 * max(d):.2g} % of MuJoCo's; with Basilisk's "
+                     f"grouping (one norm per registered state) they differ by up to {100 * max(g):.2g} %.")
+    return "\n".join(lines) + "\n"
+
+
+def stops_table(summary: dict[str, Any]) -> str:
+    """Every configuration that diverged or was refused, with the first words of its message."""
+    from ..reporting import markdown_table
+
+    rows = [[config_label(r), ENGINE_SHORT[r["engine"]], r["status"], (r["message"] or "")[:160]]
+            for r in summary["rows"] if r["status"] != "ok"]
+    return markdown_table(["configuration", "engine", "status", "message"], rows) if rows else "Nothing diverged.\n"
+
+
+def harness_table(summary: dict[str, Any]) -> str:
+    """Where the study's wall time goes, and the sweep's wall time at each worker count."""
+    from ..reporting import markdown_table
+
+    h = summary["harness"]
+    rows = [["study wall time", _e(h["study_wall_s"])], ["ideal (compile + propagate, busiest worker)",
+                                                         _e(h["ideal_wall_s"])],
+            ["of which compiling", _e(h["compile_critical_worker_s"])],
+            ["of which propagating", _e(h["runs_critical_worker_s"])],
+            ["harness (the rest)", _e(h["harness_s"])]]
+    rows += [[f"  {k.replace('_', ' ')}", _e(v)] for k, v in h["parts_s"].items()]
+    rows += [["compile, all workers", _e(h["compile_s"])], ["  CPU time of it", _e(h["compile_cpu_s"])],
+             ["propagation, all workers", _e(h["runs_s"])], ["  CPU time of it", _e(h["runs_cpu_s"])],
+             ["engine builds (excluded from the wall times)", _e(h["build_s"])]]
+    text = markdown_table(["part", "time [s]"], rows)
+    wrows = [[k, _e(v["sweep_wall_s"]), _e(v["startup_s"]), _e(v["compile_s"]), _e(v["compile_cpu_s"]),
+              _e(v["runs_s"]), _e(v["runs_cpu_s"])]
+             for k, v in summary["by_workers"].items()]
+    text += "\n" + markdown_table(["workers", "sweep wall [s]", "cluster start-up [s]", "compile, summed [s]",
+                                    "its CPU time [s]", "propagation, summed [s]", "its CPU time [s]"], wrows)
+    note = parallel_capacity.describe(summary.get("by_workers_capacity"))
+    return text + ("\n\n" + note if note else "")
+
+
+BASILISK_SHORT = {"basilisk_bsm": "Basilisk spacecraft", "basilisk_mjscene": "Basilisk MJScene"}
+
+
+def side_by_side_table(summary: dict[str, Any]) -> str:
+    """Per configuration and engine: our wall time beside Basilisk's (same scheme, step and
+    tolerance), the speedup and the target; a note when Basilisk was not timed or ran a
+    shorter horizon (its wall time then scaled to ``tf``)."""
+    from ..reporting import markdown_table
+
+    b = summary.get("basilisk_side_by_side")
+    if not b or not b["included"]:
+        return f"Basilisk's engines were not timed: {b['reason'] if b else 'no side-by-side block'}."
+    rows = []
+    for e in b["rows"]:
+        diff = e["final_attitude_difference_rad"]
+        rows.append([config_label(e), ENGINE_SHORT[e["engine"]], BASILISK_SHORT[e["basilisk_engine"]],
+                     _e(e["ours_wall_s"]), _e(e["basilisk_wall_s"]),
+                     "-" if e["speedup"] is None else f"{e['speedup']:.3g}", f"{e['target']:g}",
+                     "-" if e["meets_target"] is None else ("yes" if e["meets_target"] else "no"),
+                     "-" if diff is None else _e(diff), e["status"] if e["status"] != "ok" else ""])
+    table = markdown_table(["configuration", "engine", "Basilisk's engine", "ours [s]", "Basilisk [s]",
+                            "speedup", "target", "meets target", "final attitude ours vs Basilisk [rad]", "note"],
+                           rows)
+    horizon = (f"Basilisk timed over the first {b['horizon_s']:g} s of the {b['tf_s']:g} s horizon and its wall time "
+               f"multiplied by {b['scale']:g} (per simulated second)" if b["scaled_to_tf"]
+               else f"both over the whole {b['tf_s']:g} s horizon")
+    which = "every configuration of the sweep with Basilisk's semantics" if b["configs"] == "all" \
+        else "Basilisk's own list of configurations"
+    lines = [f"Basilisk timed on {which}; {horizon}. Benchmark numbers of a shared machine, reported, not asserted."]
+    for engine, s in b["per_engine"].items():
+        if s["n_timed"]:
+            lines.append(f"- **{ENGINE_SHORT[engine]}** vs {BASILISK_SHORT[s['basilisk_engine']]}: speedup "
+                         f"{s['speedup_min']:.3g} to {s['speedup_max']:.3g} (median {s['speedup_median']:.3g}); "
+                         f"{s['n_meeting_target']} of {s['n_timed']} configurations at or above the target "
+                         f"{s['target']:g}x; summed wall time {s['ours_wall_sum_s']:.3g} s (ours) vs "
+                         f"{s['basilisk_wall_sum_s']:.3g} s (Basilisk).")
+    return table + "\n\n" + "\n".join(lines)
