@@ -62,7 +62,7 @@ from ..engines import PlannedRun, Trajectory
 from ..runner import plan
 from ..scenarios.common import kepler_truth, orbit_elements
 from ..scenarios.registry import SCENARIOS
-from .run_cache import CachedRun
+from . import run_cache
 
 __all__ = [
     "BASILISK_INSTALL_HINT",
@@ -581,7 +581,7 @@ def run_case(scenario: str, regime: str | None = None, *, horizon_s: float | Non
         case, note = chain_window(case, full=horizon_s is None)
     elif horizon_s is not None:
         case = with_horizon(case, horizon_s)
-    bsk = {k: CachedRun(case, engine) for k, engine in basilisk_engines(case).items()}
+    bsk = {k: run_cache.CachedRun(case, engine) for k, engine in basilisk_engines(case).items()}
     runs = {"bsm": plan(case, "bsm"), "mujoco": plan(case, "mujoco"), "basilisk_bsm": bsk["bsm"],
             "basilisk_mjscene": bsk["mujoco"], **({"basilisk_ndof": bsk["ndof"]} if "ndof" in bsk else {})}
     in_process = _adapter().mjscene_in_process()
@@ -925,8 +925,6 @@ def _plot_attitude_floor(result: CaseResult):
 def cache_note(results: list[CaseResult]) -> str | None:
     """A sentence naming the cases whose Basilisk trajectories were read from
     :mod:`.run_cache` (None when every Basilisk engine ran here)."""
-    from . import run_cache  # noqa: PLC0415
-
     read = [r for r in results if r.basilisk_cached]
     if not read:
         return None
