@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from ..jit import JIT_ENABLED
+from ..paths import writable_cache_folder
 from .step import step_source
 
 #: the loop parameters that carry functions (they become module globals)
@@ -52,17 +53,10 @@ def cache_dir() -> Path | None:
     """The folder of the generated loop modules, created if needed: ``$DYNCOMPARE_LOOP_CACHE``,
     else ``$NUMBA_CACHE_DIR/dyncompare_loops``, else ``~/.cache/dyncompare/loops``; None if it
     cannot be written."""
-    if os.environ.get(CACHE_ENV):
-        folder = Path(os.environ[CACHE_ENV])
-    elif os.environ.get("NUMBA_CACHE_DIR"):
+    folder = os.environ.get(CACHE_ENV) or None
+    if folder is None and os.environ.get("NUMBA_CACHE_DIR"):
         folder = Path(os.environ["NUMBA_CACHE_DIR"]) / "dyncompare_loops"
-    else:
-        folder = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "dyncompare" / "loops"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return None
-    return folder if os.access(folder, os.W_OK) else None
+    return writable_cache_folder("loops", folder)
 
 
 @lru_cache(maxsize=1)

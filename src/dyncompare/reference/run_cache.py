@@ -29,6 +29,7 @@ from typing import Any
 
 from ..engines import Trajectory
 from ..integrator.loop_cache import package_digest
+from ..paths import writable_cache_folder
 from ..runner import plan
 
 #: environment variable naming the cache folder, or ``off``
@@ -44,12 +45,7 @@ def cache_dir() -> Path | None:
     value = os.environ.get(CACHE_ENV, "")
     if value.strip().lower() == "off":
         return None
-    folder = Path(value) if value else Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "dyncompare" / "basilisk"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return None
-    return folder if os.access(folder, os.W_OK) else None
+    return writable_cache_folder("basilisk", value or None)
 
 
 def cache_key(case: Any, engine: str) -> str:
