@@ -138,33 +138,85 @@ def chain_kinematics(p, theta, theta_dot, work):
 @jit(nrt=False)
 def chain_mass_properties(p, work, mc, mc_prime, inertia, inertia_prime):
     """Add the chain's ``m r``, ``m r'``, inertia about B and its B-frame rate (after
-    :func:`chain_kinematics`); returns the chain mass [kg]."""
+    :func:`chain_kinematics`); returns the chain mass [kg].
+
+    Every segment's principal axes are ``s1 = c x - s z``, ``y``, ``s3 = s x + c z`` (``c, s``
+    of its absolute angle), so the sums over segments reduce to scalar sums in the hinge
+    plane: ``sum (I1 s1 s1^T + I3 s3 s3^T) = (I1 Scc + I3 Sss) x x^T + (I3 - I1) Scs (x z^T + z x^T)
+    + (I1 Sss + I3 Scc) z z^T`` and, for the rate, ``(I3 - I1) [Pcs (x x^T - z z^T) + Pd (x z^T
+    + z x^T)]`` with ``Pcs = sum phi_dot 2 c s``, ``Pd = sum phi_dot (c^2 - s^2)``; the parallel-axis
+    parts need ``sum r r^T`` and ``sum (r' r^T + r r'^T)``. One pass, the 3x3 blocks formed once.
+    """
     n = int(p[C_N])
     m = p[C_MASS]
     is1, is2, is3 = p[C_INERTIA], p[C_INERTIA + 1], p[C_INERTIA + 2]
-    x0, x1, x2, _, _, _, z0, z1, z2 = _hinge_frame(p)
-    y = (p[C_DCM + 3], p[C_DCM + 4], p[C_DCM + 5])
+    x0, x1, x2, y0, y1, y2, z0, z1, z2 = _hinge_frame(p)
+    scc, scs, sss, pcs, pd = 0.0, 0.0, 0.0, 0.0, 0.0
+    r0s, r1s, r2s, v0s, v1s, v2s = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0  # sum r, sum r'
+    o00, o01, o02, o11, o12, o22 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0  # sum r r^T
+    q00, q01, q02, q11, q12, q22 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0  # sum r' r^T + r r'^T
     for i in range(n):
         w = work[i]
         c = w[W_COS]
         s = w[W_SIN]
-        s1 = (c * x0 - s * z0, c * x1 - s * z1, c * x2 - s * z2)
-        s3 = (s * x0 + c * z0, s * x1 + c * z1, s * x2 + c * z2)
-        rs = (w[W_R], w[W_R + 1], w[W_R + 2])
-        rp = (w[W_RP], w[W_RP + 1], w[W_RP + 2])
-        rr = rs[0] * rs[0] + rs[1] * rs[1] + rs[2] * rs[2]
-        rpr = rp[0] * rs[0] + rp[1] * rs[1] + rp[2] * rs[2]
-        k31 = w[W_PHID] * (is3 - is1)
-        for a in range(3):
-            mc[a] += m * rs[a]
-            mc_prime[a] += m * rp[a]
-            for b in range(3):
-                val = is1 * s1[a] * s1[b] + is2 * y[a] * y[b] + is3 * s3[a] * s3[b]
-                val += m * ((rr if a == b else 0.0) - rs[a] * rs[b])
-                inertia[a, b] += val
-                valp = k31 * (s1[a] * s3[b] + s3[a] * s1[b])
-                valp -= m * (rp[a] * rs[b] + rs[a] * rp[b] - (2.0 * rpr if a == b else 0.0))
-                inertia_prime[a, b] += valp
+        phid = w[W_PHID]
+        cc = c * c
+        cs = c * s
+        ss = s * s
+        scc += cc
+        scs += cs
+        sss += ss
+        pcs += phid * (2.0 * cs)
+        pd += phid * (cc - ss)
+        r0, r1, r2 = w[W_R], w[W_R + 1], w[W_R + 2]
+        v0, v1, v2 = w[W_RP], w[W_RP + 1], w[W_RP + 2]
+        r0s += r0
+        r1s += r1
+        r2s += r2
+        v0s += v0
+        v1s += v1
+        v2s += v2
+        o00 += r0 * r0
+        o01 += r0 * r1
+        o02 += r0 * r2
+        o11 += r1 * r1
+        o12 += r1 * r2
+        o22 += r2 * r2
+        q00 += 2.0 * v0 * r0
+        q01 += v0 * r1 + r0 * v1
+        q02 += v0 * r2 + r0 * v2
+        q11 += 2.0 * v1 * r1
+        q12 += v1 * r2 + r1 * v2
+        q22 += 2.0 * v2 * r2
+    mc[0] += m * r0s
+    mc[1] += m * r1s
+    mc[2] += m * r2s
+    mc_prime[0] += m * v0s
+    mc_prime[1] += m * v1s
+    mc_prime[2] += m * v2s
+    kxx = is1 * scc + is3 * sss
+    kzz = is1 * sss + is3 * scc
+    kxz = (is3 - is1) * scs
+    kyy = n * is2
+    d31 = is3 - is1
+    pxx = d31 * pcs
+    pxz = d31 * pd
+    tr_o = o00 + o11 + o22
+    tr_q = q00 + q11 + q22
+    x = (x0, x1, x2)
+    y = (y0, y1, y2)
+    z = (z0, z1, z2)
+    o = ((o00, o01, o02), (o01, o11, o12), (o02, o12, o22))
+    q = ((q00, q01, q02), (q01, q11, q12), (q02, q12, q22))
+    for a in range(3):
+        for b in range(3):
+            xz = x[a] * z[b] + z[a] * x[b]
+            val = kxx * x[a] * x[b] + kzz * z[a] * z[b] + kxz * xz + kyy * y[a] * y[b]
+            val += m * ((tr_o if a == b else 0.0) - o[a][b])
+            inertia[a, b] += val
+            valp = pxx * (x[a] * x[b] - z[a] * z[b]) + pxz * xz
+            valp -= m * (q[a][b] - (tr_q if a == b else 0.0))
+            inertia_prime[a, b] += valp
     return n * m
 
 
