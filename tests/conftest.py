@@ -102,6 +102,7 @@ BY_MODULE = {
     "test_varmass_bsm": "physics",
     "test_varmass_mujoco": "physics",
     "test_pareto": "physics",
+    "test_timing": "engine",
 }
 
 _CATEGORY = pytest.StashKey[dict]()  # nodeid -> category

@@ -268,6 +268,8 @@ def test_bench_passes_checked_arguments_and_prints_one_json_object(capsys, monke
         (["bench", "scenarioDoesNotExist"], "unknown scenario"),
         (["bench", "scenarioCompareOrbit", "-p", "dt=-1"], "'dt'"),
         (["bench-basilisk", "--trials", "0"], "--trials"),
+        (["bench-basilisk", "--min-trial-s", "-1"], "'min_trial_s'"),
+        (["bench-basilisk", "--min-trial-s", "nan"], "'min_trial_s'"),
     ],
 )
 def test_bench_usage_errors_are_one_line(capsys, argv, message):

@@ -142,7 +142,10 @@ def test_benchmark_times_the_three_builds(monkeypatch, tmp_path):
     plain = fx.timed_case(fx.validate_parameters(timing_steps=20), "N=1")
     plain = plain.replace(spacecraft=Spacecraft(Hub(600.0, np.diag([400.0, 380.0, 360.0]))))
     monkeypatch.setattr(BB, "timed_cases", lambda params=None: [("flex", case), ("hub", plain)])
-    out = BB.run_benchmark(trials=1, results_dir=tmp_path)
+    with pytest.raises(ValueError, match="min_trial_s"):
+        BB.run_benchmark(trials=1, results_dir=tmp_path, min_trial_s=-1.0)
+    assert list(tmp_path.iterdir()) == []  # refused before anything ran or was written
+    out = BB.run_benchmark(trials=1, results_dir=tmp_path, min_trial_s=0.05)
     lines = (tmp_path / "basilisk_runtime.csv").read_text().splitlines()
     assert lines[0].split(",") == BB.HEADER
     flex, hub = (ln.split(",") for ln in lines[1:])
@@ -151,6 +154,10 @@ def test_benchmark_times_the_three_builds(monkeypatch, tmp_path):
     data = json.loads((tmp_path / "basilisk_runtime.json").read_text())
     assert data["cases"]["flex"]["basilisk_bsm_effector"] == "nHingedRigidBodyStateEffector"
     assert out["cases"]["flex"]["basilisk_ndof_s"] > 0 and "basilisk_ndof_s" not in out["cases"]["hub"]
+    # trials of at least min_trial_s: our 20-step runs (well under a millisecond) repeat
+    assert data["min_trial_s"] == 0.05
+    repeats = data["cases"]["flex"]["repeats"]
+    assert set(repeats) == set(BB.CHAIN_ENGINES) and min(repeats.values()) >= 1 and repeats["bsm"] > 1
 
 
 def test_basilisk_builds_take_the_case_chain_initial_state():

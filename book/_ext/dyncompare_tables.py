@@ -75,7 +75,9 @@ EXTRA_RUNTIME_CSVS = {
     "basilisk_runtime.csv": (
         "Our engines beside Basilisk's C++ engines",
         "The same cases on Basilisk's spacecraft (back-substitution) and MJScene (MuJoCo), same RK4, step and "
-        "horizon, under the same protocol (dyncompare bench-basilisk, part of make book). Each ratio is "
+        "horizon, under the same protocol (dyncompare bench-basilisk, part of make book), with trials of at least "
+        "0.2 s (a shorter propagation is repeated back to back within its trial and timed as the mean; "
+        "basilisk_runtime.json records the repeats). Each ratio is "
         "Basilisk's time over ours: above 1, our engine is faster.",
     ),
     "scaling_runtime.csv": (

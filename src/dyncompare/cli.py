@@ -34,6 +34,7 @@ from typing import Any, Sequence
 
 from . import __version__
 from .paths import BOOK_DIR, REPO_ROOT, RESULTS_DIR, resolve_results_dir
+from .timing import SIDE_BY_SIDE_MIN_TRIAL_S, check_min_trial_s
 
 EXIT_USAGE = 2  # bad scenario, parameter or option: nothing was written
 EXIT_FAILED = 1  # a notebook raised while running
@@ -290,11 +291,13 @@ def cmd_bench_basilisk(args) -> int:
     """``dyncompare bench-basilisk``: our engines and Basilisk's on every case; writes
     ``basilisk_runtime.csv`` and ``.json`` into the results folder, prints the cases."""
     _check_trials(args.trials)
+    _checked(check_min_trial_s, args.min_trial_s)
     try:
         from .reference.basilisk_benchmark import run_benchmark
     except ImportError as exc:
         raise CliError(f"bench-basilisk needs the basilisk extra ({exc})") from None
-    out = _measured("bench-basilisk", run_benchmark, args.trials, _absolute_results_dir(args.results_dir))
+    out = _measured("bench-basilisk", run_benchmark, args.trials, _absolute_results_dir(args.results_dir),
+                    min_trial_s=args.min_trial_s)
     print(json.dumps(out["cases"], indent=2))
     return 0
 
@@ -415,6 +418,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("bench-basilisk", help="our engines and Basilisk's side by side (needs the basilisk extra)")
     p.add_argument("--trials", type=int, default=5, help="measured trials per engine, after one warm-up (default 5)")
+    p.add_argument("--min-trial-s", type=float, default=SIDE_BY_SIDE_MIN_TRIAL_S, metavar="S",
+                   help="shortest trial [s]: shorter propagations repeat back to back within it "
+                        f"(default {SIDE_BY_SIDE_MIN_TRIAL_S})")
     p.add_argument("--results-dir", metavar="DIR", help=f"where basilisk_runtime.csv/.json go (default {RESULTS_DIR})")
     p.set_defaults(func=cmd_bench_basilisk)
     return parser

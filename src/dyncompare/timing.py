@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import os
 import platform
 import statistics
@@ -22,7 +23,12 @@ import numpy as np
 from .io import environment_versions
 
 
-def time_interleaved(runs: dict[str, Callable[[], object]], trials: int) -> dict[str, float]:
+#: shortest trial [s] of the side-by-side benchmark with Basilisk (``dyncompare bench-basilisk``)
+SIDE_BY_SIDE_MIN_TRIAL_S = 0.2
+
+
+def time_interleaved(runs: dict[str, Callable[[], object]], trials: int, min_trial_s: float = 0.0,
+                     report: dict | None = None) -> dict[str, float]:
     """Median propagation time [s] of each callable under the interleaved protocol.
 
     Parameters
@@ -34,20 +40,55 @@ def time_interleaved(runs: dict[str, Callable[[], object]], trials: int) -> dict
         any process start-up excluded); otherwise by the wall time of the call.
     trials : int
         Measured trials per engine (after one warm-up each).
+    min_trial_s : float
+        Shortest trial [s] of wall time. ``0`` (the default): a trial is one propagation.
+        Otherwise, after the warm-up, one more discarded run of each engine sets its repeat
+        count ``ceil(min_trial_s / wall time)``, and each trial is that many propagations
+        back to back, timed as their mean. On a machine whose speed drifts over fractions of
+        a second, a 5 ms propagation samples one moment while a 200 ms one beside it spans
+        many; with trials of comparable length the two engines of a ratio see the same machine.
+    report : dict, optional
+        Receives ``"repeats"``: engine name -> propagations per trial.
     """
     if trials < 1:
         raise ValueError(f"parameter 'timing_trials' = {trials!r} is invalid: expected an integer >= 1")
+    check_min_trial_s(min_trial_s)
     for fn in runs.values():  # warm-up: JIT compile, caches
         fn()
+    repeats = {k: 1 for k in runs}
+    if min_trial_s > 0.0:
+        for name, fn in runs.items():
+            start = time.perf_counter()
+            fn()
+            wall = time.perf_counter() - start
+            repeats[name] = max(1, math.ceil(min_trial_s / max(wall, 1e-9)))
     samples: dict[str, list[float]] = {k: [] for k in runs}
     for _ in range(trials):
         for name, fn in runs.items():
-            start = time.perf_counter()
-            out = fn()
-            wall = time.perf_counter() - start
-            reported = out if isinstance(out, float) else getattr(out, "runtime_s", None)
-            samples[name].append(float(reported) if reported is not None else wall)
+            total = 0.0
+            for _ in range(repeats[name]):
+                total += _one_run(fn)
+            samples[name].append(total / repeats[name])
+    if report is not None:
+        report["repeats"] = repeats
     return {k: statistics.median(v) for k, v in samples.items()}
+
+
+def check_min_trial_s(min_trial_s: float) -> float:
+    """``min_trial_s`` [s] if it is a finite number >= 0, else a ``ValueError`` naming it."""
+    if isinstance(min_trial_s, bool) or not isinstance(min_trial_s, (int, float)) or not (
+            math.isfinite(min_trial_s) and min_trial_s >= 0.0):
+        raise ValueError(f"parameter 'min_trial_s' = {min_trial_s!r} is invalid: expected a finite number >= 0 [s]")
+    return float(min_trial_s)
+
+
+def _one_run(fn: Callable[[], object]) -> float:
+    """Propagation time [s] of one call: the time it reports, else its wall time."""
+    start = time.perf_counter()
+    out = fn()
+    wall = time.perf_counter() - start
+    reported = out if isinstance(out, float) else getattr(out, "runtime_s", None)
+    return float(reported) if reported is not None else wall
 
 
 def runtime_csv(first_header: str, rows: list[tuple[str, float, float]]) -> str:

@@ -6,7 +6,11 @@ gives the case to time, e.g. scenarioCompareFlexPanels' first ``timing_steps`` s
 the given parameters: our BSM, Basilisk ``spacecraft``, our MuJoCo engine, Basilisk
 ``MJScene``, all built from the one case by the runner, on RK4 with the same step and
 horizon, recorders off, setup excluded, one warm-up, interleaved trials, median (the
-:ref:`runtime protocol <conventions-runtime>`). A case with hinged chains runs Basilisk's
+:ref:`runtime protocol <conventions-runtime>`). Each trial lasts at least ``min_trial_s``
+(:data:`MIN_TRIAL_S`): a propagation shorter than that is repeated back to back within the
+trial and timed as the mean, so that our 5 ms runs and Basilisk's 100 ms runs beside them
+are measured over stretches of the machine's time of similar length (its speed drifts by up
+to 1.8x over fractions of a second); the JSON records the repeats. A case with hinged chains runs Basilisk's
 three builds of it: ``spacecraft`` with ``nHingedRigidBodyStateEffector`` chains (the
 "Basilisk spacecraft" column), ``MJScene``, and ``spacecraft`` with
 ``spinningBodyNDOFStateEffector`` chains (the last two columns, "-" for the other cases).
@@ -23,11 +27,13 @@ from ..io import ResultSet, json_text
 from ..paths import resolve_results_dir
 from ..runner import plan
 from ..scenarios.registry import SCENARIOS
-from ..timing import machine_description, time_interleaved
+from ..timing import SIDE_BY_SIDE_MIN_TRIAL_S, check_min_trial_s, machine_description, time_interleaved
 
 HEADER = ["Case", "BSM (ours) [s]", "Basilisk spacecraft [s]", "MuJoCo (ours) [s]", "Basilisk MJScene [s]",
           "Speedup BSM (Basilisk/ours)", "Speedup MuJoCo (MJScene/ours)", "Basilisk NDOF [s]",
           "Speedup BSM (NDOF/ours)"]
+#: shortest measured trial [s] of every engine (see the module docstring)
+MIN_TRIAL_S = SIDE_BY_SIDE_MIN_TRIAL_S
 ENGINES = ("bsm", "basilisk_bsm", "mujoco", "basilisk_mjscene")
 #: a case with chains: the engine run for each column key (Basilisk's BSM as nHinged, plus its NDOF build)
 CHAIN_ENGINES = {"bsm": "bsm", "basilisk_bsm": "basilisk_nhinged", "mujoco": "mujoco",
@@ -61,19 +67,23 @@ def _engines(case) -> dict[str, str]:
     return CHAIN_ENGINES if case.spacecraft.chains else {e: e for e in ENGINES}
 
 
-def run_benchmark(trials: int = 5, results_dir=None, params: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
+def run_benchmark(trials: int = 5, results_dir=None, params: dict[str, dict[str, Any]] | None = None,
+                  min_trial_s: float = MIN_TRIAL_S) -> dict[str, Any]:
     """Time every case of :func:`timed_cases` and write ``basilisk_runtime.csv`` and
     ``basilisk_runtime.json``.
 
-    Returns the JSON dict (cases with medians and ratios, machine, trials).
+    Returns the JSON dict (cases with medians, ratios and repeats per trial; machine, trials,
+    ``min_trial_s``). A bad ``min_trial_s`` is a ``ValueError`` before anything runs.
     """
+    min_trial_s = check_min_trial_s(min_trial_s)
     rows = []
-    out = {"trials": trials, "machine": machine_description(), "cases": {}}
+    out = {"trials": trials, "min_trial_s": min_trial_s, "machine": machine_description(), "cases": {}}
     for name, case in timed_cases(params):
         runs = {key: plan(case, e, record=False) for key, e in _engines(case).items()}
-        med = time_interleaved({e: r.execute for e, r in runs.items()}, trials)
+        report: dict[str, Any] = {}
+        med = time_interleaved({e: r.execute for e, r in runs.items()}, trials, min_trial_s, report)
         ratio_bsm = med["basilisk_bsm"] / med["bsm"]
-        entry = {**{f"{k}_s": v for k, v in med.items()}, "speedup_bsm": ratio_bsm}
+        entry = {**{f"{k}_s": v for k, v in med.items()}, "speedup_bsm": ratio_bsm, "repeats": report["repeats"]}
         row = [name, f"{med['bsm']:.4f}", f"{med['basilisk_bsm']:.4f}", f"{med['mujoco']:.4f}", "-",
                f"{ratio_bsm:.2f}", "-", "-", "-"]
         if "basilisk_mjscene" in med:
