@@ -170,7 +170,8 @@ def test_check_fails_on_a_disagreement(quick_run):
 
 
 def test_timing_goes_to_the_json_rows_and_the_runtime_csv(tmp_path):
-    r = fx.run(save_json=True, save_timing=True, results_dir=tmp_path, timing_steps=20, timing_trials=1, **QUICK)
+    r = fx.run(save_json=True, save_timing=True, results_dir=tmp_path, timing_steps=20, timing_trials=1,
+               include_basilisk=False, **QUICK)
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == sorted(f"scenarioCompareFlexPanels{s}" for s in (".json", "_runtime.csv", "_runtime.json",
                                                                         "_validity.svg", "_runtime.svg"))
@@ -183,6 +184,7 @@ def test_timing_goes_to_the_json_rows_and_the_runtime_csv(tmp_path):
         assert 0 < row["bsm_s_per_step"] < 1e-2 and 0 < row["mujoco_s_per_step"] < 1e-2
     assert set(data["fit_affine"]) == {"bsm", "mujoco"}
     assert set(data["fit_affine"]["bsm"]) == {"fixed_s", "per_segment_s", "r2"}
+    assert data["basilisk_timing"] == {"not_timed": "include_basilisk = False"}  # said, not silently absent
     fx.check(r.summary, r.params)
 
 

@@ -25,6 +25,7 @@ from dyncompare.reference import validation as V  # noqa: E402
 from dyncompare.runner import run_case  # noqa: E402
 from dyncompare.scenarios import compare_flex_panels as fx  # noqa: E402
 from dyncompare.spacecraft import HingedPanel, Hub, Spacecraft  # noqa: E402
+from dyncompare.timing import SIDE_BY_SIDE_MIN_TRIAL_S  # noqa: E402
 
 pytestmark = pytest.mark.basilisk
 
@@ -158,6 +159,30 @@ def test_benchmark_times_the_three_builds(monkeypatch, tmp_path):
     assert data["min_trial_s"] == 0.05
     repeats = data["cases"]["flex"]["repeats"]
     assert set(repeats) == set(BB.CHAIN_ENGINES) and min(repeats.values()) >= 1 and repeats["bsm"] > 1
+
+
+def test_timing_puts_basilisks_three_builds_beside_ours(tmp_path):
+    """With save_timing and the extra, the runtime protocol interleaves Basilisk's nHinged,
+    NDOF and MJScene builds with our engines (trials of a minimum length): every row has the
+    five costs per step, the JSON the five affine fits, and the figure five curves; the runtime
+    CSV keeps its two-engine header."""
+    r = fx.run(save_json=True, save_timing=True, results_dir=tmp_path, timing_steps=10, timing_trials=1,
+               n_segments_list=[1, 2], window_s=0.05)
+    engines = ("bsm", "mujoco", "basilisk_nhinged", "basilisk_ndof", "basilisk_mjscene")
+    data = json.loads((tmp_path / "scenarioCompareFlexPanels.json").read_text())
+    assert list(data["fit_affine"]) == list(engines)
+    for row in data["rows"]:
+        for e in engines:
+            assert 0 < row[f"{e}_s_per_step"] < 1.0
+    # Basilisk's BSM builds cost more per step than ours at every N here (the bench's >= 10x, loosely)
+    assert all(row["basilisk_nhinged_s_per_step"] > 2 * row["bsm_s_per_step"] for row in data["rows"])
+    assert data["basilisk_timing"]["engines"] == fx.BASILISK_BUILDS
+    assert data["basilisk_timing"]["min_trial_s"] == SIDE_BY_SIDE_MIN_TRIAL_S
+    legend = [t.get_text() for t in r.figures["runtime"].axes[0].get_legend().get_texts()]
+    assert [t.split(":")[0] for t in legend] == ["BSM (ours)", "MuJoCo (ours)", *fx.BASILISK_BUILDS.values()]
+    header = (tmp_path / "scenarioCompareFlexPanels_runtime.csv").read_text().splitlines()[0]
+    assert header == "Segments per array,BSM [s],MuJoCo [s],Speedup (BSM/MuJoCo)"
+    fx.check(r.summary, r.params)
 
 
 def test_basilisk_builds_take_the_case_chain_initial_state():

@@ -131,9 +131,8 @@ def require_every_step(label: str, row: dict[str, Any], horizon_s: float) -> Non
 
 def require_positive_costs(label: str, row: dict[str, Any]) -> None:
     """Each engine's ``<engine>_s_per_step`` of ``row`` (:func:`attach_step_costs`), when timed, is > 0."""
-    if "bsm_s_per_step" in row:
-        for e in ("bsm", "mujoco"):
-            require_above(f"{label}: {e} cost per step [s]", row[f"{e}_s_per_step"], 0.0)
+    for key in sorted(k for k in row if k.endswith("_s_per_step")):
+        require_above(f"{label}: {key[: -len('_s_per_step')]} cost per step [s]", row[key], 0.0)
 
 
 @dataclass
@@ -244,13 +243,29 @@ def run_parameters(params: dict[str, Any], results_dir, save_timing: bool, valid
     return validate_parameters(**params)
 
 
-def bench_case(name: str, regime: str | None, case: Case, trials: int) -> dict[str, Any]:
-    """The runtime protocol on one case (both engines interleaved, recorders off): the
-    ``dyncompare bench`` JSON object."""
-    runs = {e: plan(case, e, record=False) for e in ("bsm", "mujoco")}
-    med = time_interleaved({e: r.execute for e, r in runs.items()}, trials)
-    return {"scenario": name, "regime": regime, "steps": case.grid.n_steps, "trials": trials,
-            "bsm_s": med["bsm"], "mujoco_s": med["mujoco"]}
+#: the engines of the runtime protocol unless a scenario times more (``module.timing_engines``)
+OUR_ENGINES = {"bsm": "bsm", "mujoco": "mujoco"}
+
+
+def bench_case(name: str, regime: str | None, case: Case, trials: int, engines: dict[str, str] | None = None,
+               min_trial_s: float = 0.0) -> dict[str, Any]:
+    """The runtime protocol on one case (the engines interleaved, recorders off): the
+    ``dyncompare bench`` JSON object.
+
+    ``engines`` (key -> runner engine, default :data:`OUR_ENGINES`) may add engines beside
+    ours (Basilisk's builds of the case); each then has ``<key>_s``, and the object lists them
+    in ``engines``. ``min_trial_s`` [s]: trials of at least that length
+    (:func:`~dyncompare.timing.time_interleaved`), with the repeats in ``repeats``."""
+    engines = dict(engines or OUR_ENGINES)
+    runs = {k: plan(case, e, record=False) for k, e in engines.items()}
+    report: dict[str, Any] = {}
+    med = time_interleaved({k: r.execute for k, r in runs.items()}, trials, min_trial_s, report)
+    out = {"scenario": name, "regime": regime, "steps": case.grid.n_steps, "trials": trials,
+           "bsm_s": med["bsm"], "mujoco_s": med["mujoco"]}
+    if engines != OUR_ENGINES or min_trial_s > 0.0:
+        out.update({f"{k}_s": v for k, v in med.items() if k not in OUR_ENGINES})
+        out.update(engines=list(engines), min_trial_s=min_trial_s, repeats=report["repeats"])
+    return out
 
 
 def fixed_rows(rows: dict[str, str]) -> dict[str, Any]:
@@ -262,14 +277,16 @@ def fixed_rows(rows: dict[str, str]) -> dict[str, Any]:
 def attach_step_costs(rows: list[dict[str, Any]], timing: list[tuple[str, dict]], size_key: str,
                       per: str) -> dict[str, dict[str, float] | None]:
     """Each summary row (one per timed case, in the order of ``timing``, the runtime rows of
-    :func:`run`) gains ``bsm_s_per_step`` and ``mujoco_s_per_step`` [s]; returns per engine the
-    affine fit of that cost over the rows' ``size_key`` (:func:`dyncompare.timing.fit_affine_over_sizes`,
-    slope ``per``; None with fewer than two sizes)."""
+    :func:`run`) gains ``<engine>_s_per_step`` [s] for every engine timed (``bsm``, ``mujoco``
+    and those :func:`bench_case` lists in ``engines``); returns per engine the affine fit of that
+    cost over the rows' ``size_key`` (:func:`dyncompare.timing.fit_affine_over_sizes`, slope
+    ``per``; None with fewer than two sizes)."""
+    engines = timing[0][1].get("engines", list(OUR_ENGINES)) if timing else list(OUR_ENGINES)
     for r, (_, t) in zip(rows, timing):
-        r["bsm_s_per_step"] = t["bsm_s"] / t["steps"]
-        r["mujoco_s_per_step"] = t["mujoco_s"] / t["steps"]
+        for e in engines:
+            r[f"{e}_s_per_step"] = t[f"{e}_s"] / t["steps"]
     n = [r[size_key] for r in rows]
-    return {e: fit_affine_over_sizes(n, [r[f"{e}_s_per_step"] for r in rows], per) for e in ("bsm", "mujoco")}
+    return {e: fit_affine_over_sizes(n, [r[f"{e}_s_per_step"] for r in rows], per) for e in engines}
 
 
 def timed_cases(module, p: dict[str, Any], cases: dict[str, Case]) -> list[tuple[str, str, Case]]:
@@ -317,8 +334,9 @@ def run(module, show_plots: bool = False, save_json: bool = False, save_timing: 
         **params: Any) -> ScenarioResult:
     """Run a scenario module: parameters -> ``module.cases`` -> every case on its engines ->
     ``module.summarize`` -> ``module.figures``; with timing the runtime protocol on the
-    timed cases (:func:`timed_cases`), whose rows ``module.summarize`` receives as ``timing``
-    when it takes that keyword; the files written together (all or nothing).
+    timed cases (:func:`timed_cases`; the engines and minimum trial of ``module.timing_engines(p)``
+    where the module has it, else our two engines), whose rows ``module.summarize`` receives as
+    ``timing`` when it takes that keyword; the files written together (all or nothing).
 
     Parameters
     ----------
@@ -344,7 +362,9 @@ def run(module, show_plots: bool = False, save_json: bool = False, save_timing: 
     runs = {**trajectories, **result.experiments}
     timing = None
     if p["save_timing"]:
-        timing = [(row, bench_case(module.NAME, label, case, p["timing_trials"]))
+        engines, min_trial_s = (module.timing_engines(p)[:2] if hasattr(module, "timing_engines")
+                                else (OUR_ENGINES, 0.0))
+        timing = [(row, bench_case(module.NAME, label, case, p["timing_trials"], engines, min_trial_s))
                   for label, row, case in timed_cases(module, p, cases)]
     with_timing = {"timing": timing} if "timing" in inspect.signature(module.summarize).parameters else {}
     result.summary = {**summary_header(module.NAME, p), **module.summarize(p, {**cases, **extra}, runs, **with_timing)}

@@ -23,9 +23,11 @@ from N = 4 on it is round-off (the notebook shows the numbers). Basilisk's three
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
 from ..case import Case, TimeGrid
+from ..timing import SIDE_BY_SIDE_MIN_TRIAL_S
 from . import common
 from .common import require, require_above
 from .compare_flex_panels_rows import summary_rows
@@ -55,8 +57,17 @@ PARAMETERS: list[Param] = (
     + CHAIN_ARRAY_PARAMETERS
     + [Param("window_s", 8.0, "s", "accuracy window, every step recorded", low=0.0, low_open=True),
        Param("timing_steps", 600, "-", "RK4 steps per timed run (cost per step)", kind="int", low=1),
-       panel_layout_parameter("toward_minus_x")]
+       panel_layout_parameter("toward_minus_x"),
+       Param("include_basilisk", True, kind="bool",
+             doc="with save_timing, also time Basilisk's three builds of every case beside ours (needs the basilisk extra)")]
 )
+
+#: Basilisk's builds of a chain case timed beside ours (``include_basilisk``): runner engine -> label
+BASILISK_BUILDS = {
+    "basilisk_nhinged": "Basilisk nHinged (BSM)",
+    "basilisk_ndof": "Basilisk NDOF (BSM)",
+    "basilisk_mjscene": "Basilisk MJScene (MuJoCo)",
+}
 
 
 def _check(p: dict[str, Any]) -> None:
@@ -90,11 +101,37 @@ def timed_case(p: dict[str, Any], label: str) -> Case:
     return case(p, int(label.split("=", 1)[1])).with_grid(n_steps=p["timing_steps"], record_every=0)
 
 
+def timing_engines(p: dict[str, Any]) -> tuple[dict[str, str], float, str | None]:
+    """What the runtime protocol times: ``(key -> runner engine, min_trial_s [s], why Basilisk's
+    builds are not timed or None)``.
+
+    With ``include_basilisk`` and the basilisk extra installed, Basilisk's three builds of each
+    case (:data:`BASILISK_BUILDS`) join our two engines, interleaved in trials of at least
+    :data:`~dyncompare.timing.SIDE_BY_SIDE_MIN_TRIAL_S` as in ``dyncompare bench-basilisk``;
+    otherwise our two engines alone, one propagation per trial."""
+    ours = dict(common.OUR_ENGINES)
+    if not p["include_basilisk"]:
+        return ours, 0.0, "include_basilisk = False"
+    try:
+        importlib.import_module("dyncompare.reference.basilisk")
+    except ImportError as exc:
+        return ours, 0.0, f"the basilisk extra is not installed ({exc})"
+    return {**ours, **{e: e for e in BASILISK_BUILDS}}, SIDE_BY_SIDE_MIN_TRIAL_S, None
+
+
 def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict,
               timing: list[tuple[str, dict]] | None = None) -> dict[str, Any]:
     """The rows' conventions, then one row per N with its cost per step when timed
-    (:func:`.compare_flex_panels_rows.summary_rows`)."""
-    return summary_rows(p, cases, trajectories, timing)
+    (:func:`.compare_flex_panels_rows.summary_rows`); when timed, ``basilisk_timing`` says
+    whether Basilisk's builds were timed beside ours (``engines``: key -> label, ``min_trial_s``)
+    or why not (``not_timed``)."""
+    out = summary_rows(p, cases, trajectories, timing)
+    if timing is not None:
+        timed = timing[0][1].get("engines", list(common.OUR_ENGINES)) if timing else []
+        builds = {e: BASILISK_BUILDS[e] for e in timed if e in BASILISK_BUILDS}
+        out["basilisk_timing"] = ({"engines": builds, "min_trial_s": timing[0][1]["min_trial_s"]} if builds
+                                  else {"not_timed": timing_engines(p)[2] or "no Basilisk build in the timed engines"})
+    return out
 
 
 def figures(p: dict[str, Any], trajectories: dict, summary: dict) -> dict[str, Any]:
