@@ -358,3 +358,28 @@ def test_log_axes_minor_ticks_at_2_and_5_of_each_decade(reduced):
                 assert all(t.get_text() == "" for t in axis.get_minorticklabels()), name
                 thinned += 1
     assert thinned >= 5
+
+
+def test_basilisk_table_has_one_row_per_configuration_and_states_the_rule_once():
+    """Both engines of a configuration share its row; the rule's words are explained (and
+    the source named) once, under the table, not repeated in every row."""
+    def entry(key, engine, ours, compared, within, reason, tol=None, kind_tol=0.01):
+        return {"key": key, "scheme": "rk4" if tol is None else "rkf78", "dt_s": 0.1, "tol": tol, "engine": engine,
+                "ours_rad": ours, "basilisk_rad": 1e-6, "source": pareto.BASILISK_SOURCE,
+                "relative_difference": None if ours is None else ours / 1e-6 - 1.0, "tolerance": kind_tol,
+                "compared": compared, "within": within, "reason": reason}
+    summary = {"basilisk_comparison": [
+        entry("rk4_0.1", "bsm", 1.001e-6, True, True, "compared"),
+        entry("rk4_0.1", "mujoco", 1.002e-6, False, None, "Basilisk's figure is its BSM's"),
+        entry("rkf78_1e-12", "bsm", 1.3e-6, True, False, "compared", tol=1e-12, kind_tol=0.1),
+        entry("rkf78_1e-12", "mujoco", 2e-12, False, None, "error within 100 x the reference floor", tol=1e-12),
+    ]}
+    from dyncompare.studies import pareto_figures
+
+    text = pareto_figures.basilisk_table(summary)
+    table = [ln for ln in text.splitlines() if ln.startswith("|")]
+    assert len(table) == 2 + 2  # header, rule, one row per configuration
+    assert table[2].split("|")[1:-1] == [" rk4 dt=0.1 s ", " 1.00e-06 ", " 1.00e-06 ", " +0.10 % ", " yes (1 %) ",
+                                         " 1.00e-06 ", " +0.20 % ", " shown "]
+    assert " NO (10 %) " in table[3] and " near floor " in table[3]
+    assert text.count(pareto.BASILISK_SOURCE) == 1 and text.count("*near floor*") == 1

@@ -287,18 +287,48 @@ def frontier_table(summary: dict[str, Any], block: str = "frontier_attitude") ->
     return markdown_table(["engine", "frontier point", "wall [s]", f"error [{unit}]", "rhs evaluations"], rows)
 
 
+def _held_cell(c: dict[str, Any]) -> str:
+    """The rule applied to one comparison, in a few words (the notes under the table say them in full)."""
+    if c["compared"]:
+        return ("yes" if c["within"] else "NO") + f" ({100 * c['tolerance']:g} %)"
+    if "floor" in c["reason"]:
+        return "near floor"
+    if c["engine"] != "bsm" and c["ours_rad"] is not None and "model" not in c["reason"]:
+        return "shown"
+    return c["reason"]
+
+
 def basilisk_table(summary: dict[str, Any]) -> str:
-    """Our errors beside Basilisk's published figures, with the rule applied to each."""
+    """Our errors beside Basilisk's published figures: one row per configuration, our BSM and
+    our MuJoCo side by side, the rule applied to each; what the rule's words mean and the
+    figures' source once, under the table."""
     from ..reporting import markdown_table
 
-    rows = []
+    by_config: dict[str, dict[str, Any]] = {}
     for c in summary["basilisk_comparison"]:
-        rel = c["relative_difference"]
-        rows.append([config_label(c), ENGINE_SHORT[c["engine"]], _e(c["ours_rad"]), _e(c["basilisk_rad"]),
-                     "-" if rel is None else f"{100 * rel:+.2f} %", f"{100 * c['tolerance']:g} %",
-                     ("yes" if c["within"] else "NO") if c["compared"] else "not held", c["reason"], c["source"]])
-    return markdown_table(["configuration", "engine", "ours [rad]", "[Basilisk] [rad]", "ours/[Basilisk] - 1",
-                           "tolerance", "within", "rule", "source of [Basilisk]"], rows)
+        by_config.setdefault(c["key"], {})[c["engine"]] = c
+    rows = []
+    for pair in by_config.values():
+        first = next(iter(pair.values()))
+        row = [config_label(first), _e(first["basilisk_rad"])]
+        for engine in ENGINE_SHORT:
+            c = pair.get(engine)
+            if c is None:
+                row += ["-", "-", "-"]
+                continue
+            rel = c["relative_difference"]
+            row += [_e(c["ours_rad"]), "-" if rel is None else f"{100 * rel:+.2f} %", _held_cell(c)]
+        rows.append(row)
+    table = markdown_table(["configuration", "[Basilisk] [rad]", "BSM [rad]", "BSM/[Basilisk] - 1", "BSM held",
+                            "MuJoCo [rad]", "MuJoCo/[Basilisk] - 1", "MuJoCo held"], rows)
+    sources = sorted({c["source"] for c in summary["basilisk_comparison"]})
+    notes = ("*Held*: yes or NO, within the tolerance in brackets; *near floor*: the error is within the study's "
+             "floor margin of the engine's reference floor, where it measures the reference as much as the "
+             "configuration, and is not held; *shown*: a MuJoCo error beside the same figure, not held to it "
+             "(Basilisk's figures are its BSM's; it states MJScene's errors only relative to them).")
+    if sources:
+        notes += " [Basilisk]: " + "; ".join(sources) + "."
+    return table + "\n\n" + notes
 
 
 def orders_table(summary: dict[str, Any]) -> str:
