@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -379,7 +380,9 @@ def test_basilisk_table_has_one_row_per_configuration_and_states_the_rule_once()
     text = pareto_figures.basilisk_table(summary)
     table = [ln for ln in text.splitlines() if ln.startswith("|")]
     assert len(table) == 2 + 2  # header, rule, one row per configuration
-    assert table[2].split("|")[1:-1] == [" rk4 dt=0.1 s ", " 1.00e-06 ", " 1.00e-06 ", " +0.10 % ", " yes (1 %) ",
-                                         " 1.00e-06 ", " +0.20 % ", " shown "]
+    cells = [re.sub(r"</?span[^>]*>", "", c) for c in table[2].split("|")[1:-1]]
+    assert cells == [" rk4 dt=0.1 s ", " 1.00e-06 ", " 1.00e-06 ", " +0.10 % ", " yes (1 %) ", " 1.00e-06 ", " +0.20 % ",
+                     " shown "]
+    assert '<span class="dc-num">+0.10 %</span>' in table[2]  # numbers kept on one line in the book
     assert " NO (10 %) " in table[3] and " near floor " in table[3]
     assert text.count(pareto.BASILISK_SOURCE) == 1 and text.count("*near floor*") == 1

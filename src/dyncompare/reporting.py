@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -20,11 +21,25 @@ def format_value(v: Any) -> str:
     return str(v)
 
 
+#: a table cell that is one number: signed or not, in e-notation or not, or a percentage
+NUMBER_CELL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?( ?%)?")
+#: the inline element a number cell is wrapped in (book/_ext/static/dyncompare.css keeps it on one
+#: line: a narrow column otherwise breaks ``5.6526e-08`` after its hyphen)
+NUMBER_SPAN = '<span class="dc-num">{}</span>'
+
+
+def table_cell(value: Any) -> str:
+    """One cell of :func:`markdown_table`: :func:`format_value`, a number wrapped in :data:`NUMBER_SPAN`."""
+    text = format_value(value)
+    return NUMBER_SPAN.format(text) if NUMBER_CELL.fullmatch(text) else text
+
+
 def markdown_table(header: list[str], rows: Iterable[Iterable[Any]]) -> str:
-    """A Markdown pipe table."""
+    """A Markdown pipe table; each cell holding one number is an unbreakable inline element
+    (:func:`table_cell`), so that the book never splits a number across two lines."""
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
     for row in rows:
-        lines.append("| " + " | ".join(format_value(v) for v in row) + " |")
+        lines.append("| " + " | ".join(table_cell(v) for v in row) + " |")
     return "\n".join(lines) + "\n"
 
 
