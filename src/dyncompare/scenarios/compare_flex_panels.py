@@ -30,7 +30,7 @@ from ..case import Case, TimeGrid
 from ..timing import SIDE_BY_SIDE_MIN_TRIAL_S
 from . import common
 from .common import require, require_above
-from .compare_flex_panels_rows import summary_rows
+from .compare_flex_panels_rows import BASILISK_BUILDS, summary_rows
 from .parameters import FREE_FLOATING, Param, common_parameters, validator, whole_counts
 from .spacecraft_models import CHAIN_ARRAY_PARAMETERS, chain_case, chain_step, check_chain_parameters
 from .spacecraft_models import panel_layout_parameter, rigid_array_swing
@@ -61,13 +61,6 @@ PARAMETERS: list[Param] = (
        Param("include_basilisk", True, kind="bool",
              doc="with save_timing, also time Basilisk's three builds of every case beside ours (needs the basilisk extra)")]
 )
-
-#: Basilisk's builds of a chain case timed beside ours (``include_basilisk``): runner engine -> label
-BASILISK_BUILDS = {
-    "basilisk_nhinged": "Basilisk nHinged (BSM)",
-    "basilisk_ndof": "Basilisk NDOF (BSM)",
-    "basilisk_mjscene": "Basilisk MJScene (MuJoCo)",
-}
 
 
 def _check(p: dict[str, Any]) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..plotting import LABELS, PALETTE, new_figure, project_style, semilogy_floor
+from .compare_flex_panels_rows import BASILISK_BUILDS
 
 ENGINE_LABELS = {"bsm": "BSM (ours)", "mujoco": "MuJoCo (ours)"}
 
@@ -42,8 +43,6 @@ RUNTIME_STYLE = {
 
 def runtime_label(engine: str) -> str:
     """Legend and text label of a timed engine."""
-    from .compare_flex_panels import BASILISK_BUILDS
-
     return ENGINE_LABELS.get(engine) or BASILISK_BUILDS[engine]
 
 

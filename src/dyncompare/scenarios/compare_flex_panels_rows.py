@@ -29,6 +29,14 @@ def row(n: int, c: Case, bsm, mj) -> dict[str, Any]:
     }
 
 
+#: Basilisk's builds of a chain case timed beside ours (``include_basilisk``): runner engine -> label
+BASILISK_BUILDS = {
+    "basilisk_nhinged": "Basilisk nHinged (BSM)",
+    "basilisk_ndof": "Basilisk NDOF (BSM)",
+    "basilisk_mjscene": "Basilisk MJScene (MuJoCo)",
+}
+
+
 def summary_rows(p: dict[str, Any], cases: dict[str, Case], trajectories: dict,
                  timing: list[tuple[str, dict]] | None = None) -> dict[str, Any]:
     """The rows' conventions (``dof_axis``, ``initial_state``), ``rows`` (one per case,
