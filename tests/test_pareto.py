@@ -373,7 +373,8 @@ def test_basilisk_table_has_one_row_per_configuration_and_states_the_rule_once()
         entry("rk4_0.1", "bsm", 1.001e-6, True, True, "compared"),
         entry("rk4_0.1", "mujoco", 1.002e-6, False, None, "Basilisk's figure is its BSM's"),
         entry("rkf78_1e-12", "bsm", 1.3e-6, True, False, "compared", tol=1e-12, kind_tol=0.1),
-        entry("rkf78_1e-12", "mujoco", 2e-12, False, None, "error within 100 x the reference floor", tol=1e-12),
+        entry("rkf78_1e-12", "mujoco", 2e-12, False, None, "error within 100 x the reference floor", tol=1e-12,
+              kind_tol=0.1),
     ]}
     from dyncompare.studies import pareto_figures
 
@@ -381,8 +382,9 @@ def test_basilisk_table_has_one_row_per_configuration_and_states_the_rule_once()
     table = [ln for ln in text.splitlines() if ln.startswith("|")]
     assert len(table) == 2 + 2  # header, rule, one row per configuration
     cells = [re.sub(r"</?span[^>]*>", "", c) for c in table[2].split("|")[1:-1]]
-    assert cells == [" rk4 dt=0.1 s ", " 1.00e-06 ", " 1.00e-06 ", " +0.10 % ", " yes (1 %) ", " 1.00e-06 ", " +0.20 % ",
+    assert cells == [" rk4 dt=0.1 s ", " 1.00e-06 ", " 1.00e-06 ", " +0.10 % ", " yes ", " 1.00e-06 ", " +0.20 % ",
                      " shown "]
     assert '<span class="dc-num">+0.10 %</span>' in table[2]  # numbers kept on one line in the book
-    assert " NO (10 %) " in table[3] and " near floor " in table[3]
+    assert " NO " in table[3] and " near\u00a0floor " in table[3]
+    assert "within 1 % (fixed steps) or 10 % (adaptive pairs)" in text
     assert text.count(pareto.BASILISK_SOURCE) == 1 and text.count("*near floor*") == 1

@@ -290,9 +290,9 @@ def frontier_table(summary: dict[str, Any], block: str = "frontier_attitude") ->
 def _held_cell(c: dict[str, Any]) -> str:
     """The rule applied to one comparison, in a few words (the notes under the table say them in full)."""
     if c["compared"]:
-        return ("yes" if c["within"] else "NO") + f" ({100 * c['tolerance']:g} %)"
+        return "yes" if c["within"] else "NO"
     if "floor" in c["reason"]:
-        return "near floor"
+        return "near\u00a0floor"  # one line in a narrow column
     if c["engine"] != "bsm" and c["ours_rad"] is not None and "model" not in c["reason"]:
         return "shown"
     return c["reason"]
@@ -322,7 +322,10 @@ def basilisk_table(summary: dict[str, Any]) -> str:
     table = markdown_table(["configuration", "[Basilisk] [rad]", "BSM [rad]", "BSM/[Basilisk] - 1", "BSM held",
                             "MuJoCo [rad]", "MuJoCo/[Basilisk] - 1", "MuJoCo held"], rows)
     sources = sorted({c["source"] for c in summary["basilisk_comparison"]})
-    notes = ("*Held*: yes or NO, within the tolerance in brackets; *near floor*: the error is within the study's "
+    tolerances = {("fixed steps" if c["tol"] is None else "adaptive pairs"): c["tolerance"]
+                  for c in summary["basilisk_comparison"]}
+    within = " or ".join(f"{100 * t:g} % ({kind})" for kind, t in sorted(tolerances.items(), reverse=True))
+    notes = (f"*Held*: yes or NO, within {within}; *near floor*: the error is within the study's "
              "floor margin of the engine's reference floor, where it measures the reference as much as the "
              "configuration, and is not held; *shown*: a MuJoCo error beside the same figure, not held to it "
              "(Basilisk's figures are its BSM's; it states MJScene's errors only relative to them).")
