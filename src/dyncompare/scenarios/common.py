@@ -274,6 +274,12 @@ def fixed_rows(rows: dict[str, str]) -> dict[str, Any]:
     return {label: (lambda row: lambda p: row)(row) for label, row in rows.items()}
 
 
+def timed_engine_keys(timing: list[tuple[str, dict]] | None) -> list[str]:
+    """The engines the runtime rows ``timing`` (of :func:`run`) timed: those :func:`bench_case`
+    lists in ``engines``, else our two."""
+    return list(timing[0][1].get("engines", OUR_ENGINES)) if timing else list(OUR_ENGINES)
+
+
 def attach_step_costs(rows: list[dict[str, Any]], timing: list[tuple[str, dict]], size_key: str,
                       per: str) -> dict[str, dict[str, float] | None]:
     """Each summary row (one per timed case, in the order of ``timing``, the runtime rows of
@@ -281,7 +287,7 @@ def attach_step_costs(rows: list[dict[str, Any]], timing: list[tuple[str, dict]]
     and those :func:`bench_case` lists in ``engines``); returns per engine the affine fit of that
     cost over the rows' ``size_key`` (:func:`dyncompare.timing.fit_affine_over_sizes`, slope
     ``per``; None with fewer than two sizes)."""
-    engines = timing[0][1].get("engines", list(OUR_ENGINES)) if timing else list(OUR_ENGINES)
+    engines = timed_engine_keys(timing)
     for r, (_, t) in zip(rows, timing):
         for e in engines:
             r[f"{e}_s_per_step"] = t[f"{e}_s"] / t["steps"]

@@ -120,8 +120,7 @@ def summarize(p: dict[str, Any], cases: dict[str, Case], trajectories: dict,
     or why not (``not_timed``)."""
     out = summary_rows(p, cases, trajectories, timing)
     if timing is not None:
-        timed = timing[0][1].get("engines", list(common.OUR_ENGINES)) if timing else []
-        builds = {e: BASILISK_BUILDS[e] for e in timed if e in BASILISK_BUILDS}
+        builds = {e: BASILISK_BUILDS[e] for e in common.timed_engine_keys(timing) if e in BASILISK_BUILDS}
         out["basilisk_timing"] = ({"engines": builds, "min_trial_s": timing[0][1]["min_trial_s"]} if builds
                                   else {"not_timed": timing_engines(p)[2] or "no Basilisk build in the timed engines"})
     return out
