@@ -7,7 +7,7 @@ the given parameters: our BSM, Basilisk ``spacecraft``, our MuJoCo engine, Basil
 ``MJScene``, all built from the one case by the runner, on RK4 with the same step and
 horizon, recorders off, setup excluded, one warm-up, interleaved trials, median (the
 :ref:`runtime protocol <conventions-runtime>`). Each trial lasts at least ``min_trial_s``
-(:data:`MIN_TRIAL_S`): a propagation shorter than that is repeated back to back within the
+(:data:`~dyncompare.timing.SIDE_BY_SIDE_MIN_TRIAL_S`): a propagation shorter than that is repeated back to back within the
 trial and timed as the mean, so that our 5 ms runs and Basilisk's 100 ms runs beside them
 are measured over stretches of the machine's time of similar length (its speed drifts by up
 to 1.8x over fractions of a second); the JSON records the repeats. A case with hinged chains runs Basilisk's
@@ -32,8 +32,6 @@ from ..timing import SIDE_BY_SIDE_MIN_TRIAL_S, check_min_trial_s, machine_descri
 HEADER = ["Case", "BSM (ours) [s]", "Basilisk spacecraft [s]", "MuJoCo (ours) [s]", "Basilisk MJScene [s]",
           "Speedup BSM (Basilisk/ours)", "Speedup MuJoCo (MJScene/ours)", "Basilisk NDOF [s]",
           "Speedup BSM (NDOF/ours)"]
-#: shortest measured trial [s] of every engine (see the module docstring)
-MIN_TRIAL_S = SIDE_BY_SIDE_MIN_TRIAL_S
 ENGINES = ("bsm", "basilisk_bsm", "mujoco", "basilisk_mjscene")
 #: a case with chains: the engine run for each column key (Basilisk's BSM as nHinged, plus its NDOF build)
 CHAIN_ENGINES = {"bsm": "bsm", "basilisk_bsm": "basilisk_nhinged", "mujoco": "mujoco",
@@ -68,7 +66,7 @@ def _engines(case) -> dict[str, str]:
 
 
 def run_benchmark(trials: int = 5, results_dir=None, params: dict[str, dict[str, Any]] | None = None,
-                  min_trial_s: float = MIN_TRIAL_S) -> dict[str, Any]:
+                  min_trial_s: float = SIDE_BY_SIDE_MIN_TRIAL_S) -> dict[str, Any]:
     """Time every case of :func:`timed_cases` and write ``basilisk_runtime.csv`` and
     ``basilisk_runtime.json``.
 
