@@ -10,10 +10,12 @@ from __future__ import annotations
 import json
 import math
 import re
+import statistics
 
 import numpy as np
 import pytest
 
+from dyncompare import metrics
 from dyncompare.studies import pareto
 from dyncompare.studies import pareto_flex_panels as flex
 from dyncompare.studies import pareto_rw_panels as rw
@@ -181,6 +183,32 @@ def test_mujoco_components_norm_is_its_basilisk_norm():
     assert not pareto.skipped(Config("rkf45", 0.5, 1e-6, "components"), "bsm")
 
 
+# ---------------------------------------------------------------- the side-by-side task
+def test_side_by_side_task_alternates_trials_of_a_minimum_length():
+    """The task of the side-by-side phase, here with our BSM as "theirs" and our MuJoCo as
+    "ours" (the mechanism does not need Basilisk): both sides warmed up and timed in the same
+    process over the spec's horizon, each trial at least ``min_trial_s`` of back-to-back runs
+    (a 1 s horizon runs in about a millisecond: many per trial), as many trials on each side,
+    no more than ``timing_trials``, and fewer once "theirs" holds ``timing_budget_s``; every
+    run of a side ends in the same state, and the two final attitudes agree (to 2e-11 rad
+    here: the engines' one model difference, the BSM's massless wheels)."""
+    p = rw.validate_parameters(tf=1.0, rk4_dts=[0.05], rk2_dts=[], euler_dts=[], rkf45_tols=[], rkf78_tols=[],
+                               adaptive_variants=False)
+    spec = {**_spec(rw, p, Config("rk4", 0.05), "bsm", trials=4), "ours": "mujoco", "role": "basilisk",
+            "timing_budget_s": 10.0, "min_trial_s": 0.02}
+    r = pareto.run_side_by_side_task(spec)
+    assert r["status"] == "ok" and r["message"] is None and r["trials_identical"] and r["ours_trials_identical"]
+    assert len(r["wall_trials_s"]) == len(r["ours_wall_trials_s"]) == 4
+    assert len(r["repeats"]) == len(r["ours_repeats"]) == 4 and min(r["repeats"] + r["ours_repeats"]) > 1
+    for side in ("", "ours_"):
+        assert r[f"{side}wall_s"] == statistics.median(r[f"{side}wall_trials_s"])
+    assert r["task_wall_s"] >= 8 * 0.02  # eight trials of at least 20 ms each
+    diff = metrics.attitude_difference(np.array(r["sigma_BN"]), np.array(r["ours_sigma_BN"]))[0]
+    assert diff < 1e-9
+    budget = pareto.run_side_by_side_task({**spec, "timing_budget_s": 1e-9, "min_trial_s": 0.0})
+    assert len(budget["wall_trials_s"]) == len(budget["ours_wall_trials_s"]) == 1 and budget["repeats"] == [1]
+
+
 # ---------------------------------------------------------------- a reduced sweep
 @pytest.fixture(scope="module")
 def reduced(tmp_path_factory):
@@ -283,8 +311,11 @@ def test_reduced_sweep_side_by_side_with_basilisk(reduced):
     assert b["included"] and b["reason"] is None and not b["scaled_to_tf"]
     keys = {c.key for c in pareto.configurations(result.params) if c.variant == "basilisk"}
     assert {(e["key"], e["engine"]) for e in b["rows"]} == {(k, e) for k in keys for e in pareto.ENGINES}
+    assert b["min_trial_s"] == result.params["basilisk_min_trial_s"] > 0
     for e in b["rows"]:
-        assert e["status"] == "ok" and e["speedup"] > 0 and e["basilisk_wall_s"] > 0
+        assert e["status"] == "ok" and e["speedup"] > 0 and e["basilisk_wall_s"] > 0 and e["trials_identical"]
+        assert e["speedup"] == e["basilisk_wall_measured_s"] / e["ours_wall_measured_s"]  # the same task's trials
+        assert len(e["ours_repeats"]) == len(e["basilisk_repeats"]) >= 1
         if e["engine"] == "bsm" or e["tol"] is None:
             assert e["final_attitude_difference_rad"] < 1e-13, e
         else:

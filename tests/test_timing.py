@@ -1,5 +1,6 @@
 """The runtime protocol's trials (:func:`dyncompare.timing.time_interleaved`): warm-up,
-interleaving, and trials of a minimum length made of back-to-back repeats."""
+interleaving, and trials of a minimum length made of back-to-back repeats; and the
+side-by-side trial (:func:`dyncompare.timing.timed_trial`) that repeats until its minimum."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import time
 
 import pytest
 
-from dyncompare.timing import check_min_trial_s, time_interleaved
+from dyncompare.timing import check_min_trial_s, time_interleaved, timed_trial
 
 
 class Counted:
@@ -63,3 +64,22 @@ def test_bad_value_of_min_trial_s_runs_nothing(bad):
 
 def test_check_min_trial_s_accepts_zero_and_positive_numbers():
     assert check_min_trial_s(0) == 0.0 and check_min_trial_s(0.25) == 0.25
+
+
+def test_timed_trial_repeats_until_its_minimum_and_reports_the_mean():
+    """Runs of 2 ms wall time reporting 1 ms each, in a trial of at least 20 ms: at most 10
+    of them (fewer when a sleep takes longer), more than one, timed as the mean of the
+    reported times; with no minimum, one run; a run longer than the minimum, one run."""
+    log: list[str] = []
+    mean, outputs = timed_trial(Counted(2e-3, 1e-3, log, "a"), 20e-3)
+    assert 2 <= len(outputs) <= 10 and len(log) == len(outputs)
+    assert mean == pytest.approx(1e-3)
+    _, one = timed_trial(Counted(0.0, 1e-3, log, "b"))
+    assert len(one) == 1
+    _, long = timed_trial(Counted(30e-3, None, log, "c"), 20e-3)
+    assert len(long) == 1
+
+
+def test_timed_trial_times_the_wall_when_nothing_is_reported():
+    mean, outputs = timed_trial(Counted(5e-3, None, [], "a"))
+    assert outputs == [None] and 5e-3 <= mean < 0.5

@@ -74,6 +74,27 @@ def time_interleaved(runs: dict[str, Callable[[], object]], trials: int, min_tri
     return {k: statistics.median(v) for k, v in samples.items()}
 
 
+def timed_trial(fn: Callable[[], object], min_trial_s: float = 0.0) -> tuple[float, list[object]]:
+    """One trial of the side-by-side protocol: ``fn`` run back to back until ``min_trial_s``
+    [s] of wall time has passed (at least once).
+
+    Returns
+    -------
+    tuple
+        The mean propagation time [s] of the runs (each timed as :func:`time_interleaved`
+        times one: the ``runtime_s`` it reports, else its wall time) and the outputs of the
+        runs, in order (their count is the trial's repeat count).
+    """
+    outputs: list[object] = []
+    total = 0.0
+    start = time.perf_counter()
+    while not outputs or time.perf_counter() - start < min_trial_s:
+        seconds, out = _timed_call(fn)
+        total += seconds
+        outputs.append(out)
+    return total / len(outputs), outputs
+
+
 def check_min_trial_s(min_trial_s: float) -> float:
     """``min_trial_s`` [s] if it is a finite number >= 0, else a ``ValueError`` naming it."""
     if isinstance(min_trial_s, bool) or not isinstance(min_trial_s, (int, float)) or not (
@@ -84,11 +105,16 @@ def check_min_trial_s(min_trial_s: float) -> float:
 
 def _one_run(fn: Callable[[], object]) -> float:
     """Propagation time [s] of one call: the time it reports, else its wall time."""
+    return _timed_call(fn)[0]
+
+
+def _timed_call(fn: Callable[[], object]) -> tuple[float, object]:
+    """``(propagation time [s], output)`` of one call: the time it reports, else its wall time."""
     start = time.perf_counter()
     out = fn()
     wall = time.perf_counter() - start
     reported = out if isinstance(out, float) else getattr(out, "runtime_s", None)
-    return float(reported) if reported is not None else wall
+    return (float(reported) if reported is not None else wall), out
 
 
 def runtime_csv(first_header: str, rows: list[tuple[str, float, float]]) -> str:

@@ -30,11 +30,13 @@ Side by side with Basilisk (``include_basilisk``, when the basilisk extra is ins
 after the sweep, Basilisk's ``spacecraft`` and ``MJScene`` are timed on the same
 configurations (every Basilisk-semantics point, or Basilisk's own list with
 ``basilisk_configs = "basilisk_sweep"``) under the svIntegrator of the same scheme, step
-and tolerance and the same runtime protocol, over ``basilisk_tf`` (a shorter horizon's
-wall time scaled to ``tf``); each of our rows gets ``basilisk_wall_s`` and
-``speedup_vs_basilisk``, the summary a ``basilisk_side_by_side`` block
-(:func:`side_by_side`). Benchmark numbers: reported, never asserted. That phase is left
-out of the harness figures, like the ``compare_workers`` re-runs.
+and tolerance, each beside ours in one task (:func:`run_side_by_side_task`): both over
+``basilisk_tf``, in alternating trials of at least ``basilisk_min_trial_s``, so that the two
+wall times of a ratio are measured on the same machine at the same time. Each of our rows
+gets ``basilisk_wall_s`` and ``speedup_vs_basilisk``, the summary a
+``basilisk_side_by_side`` block (:func:`side_by_side`). Benchmark numbers: reported, never
+asserted. That phase is left out of the harness figures, like the ``compare_workers``
+re-runs.
 
 Every (configuration, engine) is one task (:func:`run_task`) on dask.distributed workers
 (a ``LocalCluster`` of ``n_workers`` threads in this process by default, whose propagations
@@ -65,7 +67,7 @@ from ..io import write_csv_rows
 from ..runner import plan as plan_run
 from ..scenarios.common import CheckFailed, ScenarioResult, require, require_true, summary_header
 from ..scenarios.parameters import Param, validate
-from ..timing import machine_description
+from ..timing import SIDE_BY_SIDE_MIN_TRIAL_S, machine_description, timed_trial
 from . import tasks
 
 ENGINES = ("bsm", "mujoco")
@@ -293,8 +295,11 @@ def sweep_parameters(*, tf: float, euler_dts: list, rk2_dts: list, rk4_dts: list
               doc="the configurations Basilisk is timed on: 'all' (every Basilisk-semantics point of the sweep) or "
                   "'basilisk_sweep' (Basilisk's own list)"),
         Param("basilisk_tf", tf if basilisk_tf is None else basilisk_tf, "s",
-              "horizon of the Basilisk timing runs (capped at tf; shorter: Basilisk's wall time is scaled by "
-              "tf / basilisk_tf and the table says so)", low=0.0, low_open=True),
+              "horizon of the side-by-side runs, Basilisk's and ours (capped at tf; the table says when it is "
+              "shorter)", low=0.0, low_open=True),
+        Param("basilisk_min_trial_s", SIDE_BY_SIDE_MIN_TRIAL_S, "s",
+              "shortest side-by-side trial: a shorter propagation is repeated back to back within its trial and "
+              "timed as the mean (0: one propagation per trial)", low=0.0),
     ]
 
 
@@ -468,22 +473,23 @@ def plan(study: Study, p: dict[str, Any], trials: int | None = None) -> list[dic
 
 
 def plan_basilisk(study: Study, p: dict[str, Any]) -> list[dict[str, Any]]:
-    """The Basilisk timing tasks (role ``"basilisk"``): each configuration of
-    :func:`basilisk_timed_configs` on Basilisk's engine of each of ours
-    (:data:`BASILISK_PAIRS`) over ``basilisk_tf``, under the runtime protocol of the sweep
-    (one warm-up of one macro step, then up to ``timing_trials`` runs within
-    ``timing_budget_s``), most expensive first."""
+    """The side-by-side tasks (role ``"basilisk"``, :func:`run_side_by_side_task`): each
+    configuration of :func:`basilisk_timed_configs` on Basilisk's engine of each of ours
+    (:data:`BASILISK_PAIRS`) and on ours, over ``basilisk_tf``, most expensive first."""
     q = {**p, "tf": p["basilisk_tf"]}
     specs = []
     for engine, theirs in BASILISK_PAIRS.items():
         for c in basilisk_timed_configs(study, p):
-            est = _estimate_evaluations(study, q, c) * study.eval_cost_s[engine] * BASILISK_COST_FACTOR
+            ours = _estimate_evaluations(study, q, c) * study.eval_cost_s[engine]
+            trial = max(ours * BASILISK_COST_FACTOR, p["basilisk_min_trial_s"]) + max(ours, p["basilisk_min_trial_s"])
+            trials = min(p["timing_trials"], max(1, math.ceil(p["timing_budget_s"] / trial)))
             specs.append({
                 "module": study.module, "params": q, "engine": theirs, "ours": engine, "role": "basilisk",
                 "scheme": c.scheme, "dt": c.dt, "tol": c.tol, "variant": c.variant, "key": c.key,
                 "timing_trials": p["timing_trials"], "timing_budget_s": p["timing_budget_s"],
-                "group": f"{theirs}/{c.scheme}", "compile_estimate_s": 0.0,
-                "cost_estimate_s": (1 + p["timing_trials"]) * est + 0.05,
+                "min_trial_s": p["basilisk_min_trial_s"],
+                "group": f"{theirs}/{c.scheme}", "compile_estimate_s": COMPILE_S[c.scheme],
+                "cost_estimate_s": (1 + BASILISK_COST_FACTOR) * ours + trials * trial + 0.05,
             })
     specs.sort(key=lambda s: -s["cost_estimate_s"])
     return specs
@@ -494,7 +500,7 @@ def execute_basilisk(study: Study, p: dict[str, Any]) -> tuple[list[dict[str, An
     sweep); returns ``(results, run info)``."""
     specs = plan_basilisk(study, p)
     results: list[dict[str, Any]] = []
-    info = tasks.run_tasks(run_task, specs, p["n_workers"], p["scheduler"], results.append, assign=assign_workers,
+    info = tasks.run_tasks(run_side_by_side_task, specs, p["n_workers"], p["scheduler"], results.append, assign=assign_workers,
                            key_of=lambda s: f"{study.name}-{s['engine']}-{s['key']}", what="study", processes=True)
     return results, info
 
@@ -578,6 +584,78 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
         trials_identical=all(np.array_equal(s, sigma) and np.array_equal(q, r) for s, q in final),
         task_wall_s=time.perf_counter() - start,
     )
+    return out
+
+
+#: the two sides of a side-by-side task: Basilisk's engine (the spec's ``engine``) and ours (its ``ours``)
+SIDES = ("theirs", "ours")
+
+
+def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
+    """One configuration on Basilisk's engine and on ours, timed interleaved in this process
+    (a dask task of :func:`execute_basilisk`).
+
+    The case is built over the spec's horizon (``basilisk_tf``), both engines built (excluded
+    from the wall times) and warmed up on one macro step; then trials alternate, Basilisk's
+    then ours, each a :func:`dyncompare.timing.timed_trial` of at least ``min_trial_s``, up
+    to ``timing_trials`` of them and no more once Basilisk's trials hold ``timing_budget_s``
+    of propagation. Timed minutes apart, our 5 ms run and Basilisk's 100 ms one would see a
+    machine whose speed drifts by up to 1.8x; timed in alternation, with trials of
+    comparable length, the two sides of a ratio see the same machine. Every run of a side
+    must give the same final state. A refusal by the case's stability check is
+    :data:`REFUSED_STABILITY`; a raised error or a non-finite final state of either side, a
+    divergence.
+
+    Returns
+    -------
+    dict
+        The spec plus ``status``, ``message``, ``pid``, ``worker``, ``build_s``,
+        ``task_wall_s``, and for Basilisk's side ``wall_s`` (median of the trial means),
+        ``wall_trials_s``, ``repeats`` (runs per trial), ``sigma_BN``, ``trials_identical``, and
+        the same for ours prefixed ``ours_``.
+    """
+    start = time.perf_counter()
+    out: dict[str, Any] = {k: v for k, v in spec.items() if k != "params"}
+    out.update(pid=os.getpid(), worker=tasks.worker_id(), status="ok", message=None, build_s=0.0)
+    for prefix in ("", "ours_"):
+        out.update({f"{prefix}wall_s": None, f"{prefix}wall_trials_s": [], f"{prefix}repeats": [],
+                    f"{prefix}sigma_BN": None, f"{prefix}trials_identical": None})
+    try:
+        case = case_for(study_of(spec["module"]), spec["params"], _config_of(spec))
+    except ValueError as exc:
+        if not _is_stability_refusal(exc):
+            raise
+        out.update(status="refused", message=f"{REFUSED_STABILITY}: {exc}", task_wall_s=time.perf_counter() - start)
+        return out
+    planned = {"theirs": plan_run(case, spec["engine"]), "ours": plan_run(case, spec["ours"])}
+    out["build_s"] = time.perf_counter() - start
+    means: dict[str, list[float]] = {side: [] for side in SIDES}
+    finals: dict[str, list[np.ndarray]] = {side: [] for side in SIDES}
+    side = SIDES[0]
+    try:
+        for side in SIDES:
+            PlannedRun(planned[side].engine, planned[side].grid.with_steps(1)).execute()
+        while len(means["theirs"]) < spec["timing_trials"] and (
+                not means["theirs"] or sum(m * k for m, k in zip(means["theirs"], out["repeats"]))
+                < spec["timing_budget_s"]):
+            for side in SIDES:
+                mean, runs = timed_trial(planned[side].execute, spec["min_trial_s"])
+                means[side].append(mean)
+                out[("" if side == "theirs" else "ours_") + "repeats"].append(len(runs))
+                finals[side] += [np.asarray(tr.final.sigma_BN[0]) for tr in runs]
+    except Exception as exc:  # noqa: BLE001 - every raised error of a propagation is a divergence
+        out.update(status="diverged", message=f"{side}: {type(exc).__name__}: {exc}",
+                   task_wall_s=time.perf_counter() - start)
+        return out
+    for side in SIDES:
+        prefix = "" if side == "theirs" else "ours_"
+        sigma = finals[side][0]
+        if not np.all(np.isfinite(sigma)):
+            out.update(status="diverged", message=f"{side}: non-finite final state")
+        out.update({f"{prefix}wall_s": statistics.median(means[side]), f"{prefix}wall_trials_s": means[side],
+                    f"{prefix}sigma_BN": [float(v) for v in sigma],
+                    f"{prefix}trials_identical": all(np.array_equal(f, sigma) for f in finals[side])})
+    out["task_wall_s"] = time.perf_counter() - start
     return out
 
 
@@ -879,18 +957,18 @@ def summarize(study: Study, p: dict[str, Any], results: list[dict[str, Any]], in
 
 # ----------------------------------------------------------------------------- side by side with Basilisk
 def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], results: list[dict[str, Any]] | None,
-                 info: dict[str, Any] | None, reason: str | None,
-                 our_results: list[dict[str, Any]] | None = None) -> dict[str, Any]:
-    """Our wall time beside Basilisk's per configuration (``results`` of
-    :func:`execute_basilisk`, None when not run, with ``reason``), and the speedup
-    ``basilisk / ours`` against :data:`SPEEDUP_TARGETS`. Benchmark numbers: reported, never
-    asserted. Adds ``basilisk_engine``, ``basilisk_wall_s`` (over ``tf``, scaled when
-    Basilisk ran a shorter ``basilisk_tf``) and ``speedup_vs_basilisk`` to each of our
-    ``rows`` (None where Basilisk was not timed). With ``our_results`` (our sweep's task
-    results) and the same horizon, ``final_attitude_difference_rad`` is the principal angle
-    between Basilisk's and our final attitude of the configuration (the validation of the
-    builders, at each point of the sweep)."""
-    our_results = {(r["key"], r["engine"]): r for r in our_results if r["role"] == "sweep"} if our_results else {}
+                 info: dict[str, Any] | None, reason: str | None) -> dict[str, Any]:
+    """Our wall time beside Basilisk's per configuration, both from the interleaved trials of
+    :func:`run_side_by_side_task` (``results`` of :func:`execute_basilisk`, None when not
+    run, with ``reason``) over ``basilisk_tf``, and the speedup ``basilisk / ours`` against
+    :data:`SPEEDUP_TARGETS`. Benchmark numbers: reported, never asserted. Adds
+    ``basilisk_engine``, ``basilisk_wall_s`` (per ``tf``: scaled by ``tf / basilisk_tf`` when
+    that is shorter) and ``speedup_vs_basilisk`` to each of our ``rows`` (None where
+    Basilisk was not timed). ``final_attitude_difference_rad`` is the principal angle between
+    Basilisk's and our final attitude of the configuration after ``basilisk_tf`` (the
+    validation of the builders, at each point of the sweep); ``ours_sweep_wall_s`` our
+    sweep's own wall time of the point (over ``tf``, timed beside the other worker's
+    propagations)."""
     for r in rows:
         r.update(basilisk_engine=None, basilisk_wall_s=None, speedup_vs_basilisk=None)
     scale = p["tf"] / p["basilisk_tf"]
@@ -898,12 +976,14 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
         "included": results is not None, "reason": reason, "configs": p["basilisk_configs"],
         "horizon_s": p["basilisk_tf"], "tf_s": p["tf"], "scaled_to_tf": scale != 1.0, "scale": scale,
         "targets": dict(SPEEDUP_TARGETS),
+        "min_trial_s": p["basilisk_min_trial_s"],
         "definition": "speedup = Basilisk's wall time / ours, same configuration (scheme, step or macro step, "
-                      "tolerance), same runtime protocol (one warm-up, median of up to timing_trials runs, "
-                      "recorders off, build excluded); Basilisk over basilisk_tf, its wall time multiplied by "
-                      "tf / basilisk_tf when that is shorter than tf (per simulated second; for an adaptive pair "
-                      "the step density of the first basilisk_tf stands for the whole horizon). Benchmark numbers "
-                      "of a shared machine: reported, never asserted",
+                      "tolerance) over the same horizon basilisk_tf, timed in one process in alternating trials "
+                      "(Basilisk's, ours, Basilisk's, ...; each trial at least basilisk_min_trial_s of runs back to "
+                      "back, timed as their mean) after one warm-up of one macro step each: the median of up to "
+                      "timing_trials trials per side, fewer once Basilisk's hold timing_budget_s; recorders off, "
+                      "builds excluded. basilisk_wall_s on our rows: per tf (multiplied by tf / basilisk_tf when that "
+                      "is shorter). Benchmark numbers of a shared machine: reported, never asserted",
         "rows": [], "per_engine": {}, "execution": None,
     }
     if results is None:
@@ -912,23 +992,28 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
     order = {c.key: i for i, c in enumerate(configurations(p))}
     for res in sorted(results, key=lambda r: (ENGINES.index(r["ours"]), order.get(r["key"], len(order)))):
         ours = by_key.get((res["key"], res["ours"]))
+        timed = res["status"] == "ok" and res["wall_s"] is not None and bool(res["ours_wall_s"])
         entry = {"key": res["key"], "scheme": res["scheme"], "dt_s": res["dt"], "tol": res["tol"],
                  "engine": res["ours"], "basilisk_engine": res["engine"], "status": res["status"],
                  "message": res["message"], "basilisk_wall_measured_s": res["wall_s"],
-                 "basilisk_wall_trials_s": res["wall_trials_s"],
+                 "basilisk_wall_trials_s": res["wall_trials_s"], "basilisk_repeats": res["repeats"],
                  "basilisk_wall_s": None if res["wall_s"] is None else res["wall_s"] * scale,
-                 "ours_wall_s": None if ours is None else ours["wall_s"], "speedup": None,
+                 "ours_wall_measured_s": res["ours_wall_s"], "ours_wall_trials_s": res["ours_wall_trials_s"],
+                 "ours_repeats": res["ours_repeats"],
+                 "ours_wall_s": None if res["ours_wall_s"] is None else res["ours_wall_s"] * scale,
+                 "ours_sweep_wall_s": None if ours is None else ours["wall_s"],
+                 "trials_identical": res["trials_identical"] and res["ours_trials_identical"],
+                 "speedup": res["wall_s"] / res["ours_wall_s"] if timed else None,
                  "target": SPEEDUP_TARGETS[res["ours"]], "meets_target": None,
                  "final_attitude_difference_rad": None}
-        if entry["basilisk_wall_s"] is not None and entry["ours_wall_s"]:
-            entry["speedup"] = entry["basilisk_wall_s"] / entry["ours_wall_s"]
+        if timed:
             entry["meets_target"] = entry["speedup"] >= entry["target"]
-            ours.update(basilisk_engine=res["engine"], basilisk_wall_s=entry["basilisk_wall_s"],
-                        speedup_vs_basilisk=entry["speedup"])
-        mine = our_results.get((res["key"], res["ours"]))
-        if scale == 1.0 and res["sigma_BN"] is not None and mine is not None and mine["sigma_BN"] is not None:
+            if ours is not None:
+                ours.update(basilisk_engine=res["engine"], basilisk_wall_s=entry["basilisk_wall_s"],
+                            speedup_vs_basilisk=entry["speedup"])
+        if res["sigma_BN"] is not None and res["ours_sigma_BN"] is not None:
             entry["final_attitude_difference_rad"] = float(metrics.attitude_difference(
-                np.array(res["sigma_BN"]), np.array(mine["sigma_BN"]))[0])
+                np.array(res["sigma_BN"]), np.array(res["ours_sigma_BN"]))[0])
         block["rows"].append(entry)
     for engine in ENGINES:
         sp = [e["speedup"] for e in block["rows"] if e["engine"] == engine and e["speedup"] is not None]
@@ -953,7 +1038,8 @@ def check(study: Study, summary: dict[str, Any], p: dict[str, Any]) -> None:
     - every BSM point held against a [Basilisk] figure within :data:`BASILISK_RTOL`;
     - each reference floor below 1e-10 rad and the references of the two engines within
       1e-8 rad of each other;
-    - every timed run of a point gives the same final state;
+    - every timed run of a point gives the same final state (in the sweep, and on each side
+      of a side-by-side task);
     - nothing diverges or is refused where the study expects so (ParetoRwPanels); at the
       defaults of a study that shows a stability wall, each fixed scheme reaches it.
     """
@@ -971,6 +1057,10 @@ def check(study: Study, summary: dict[str, Any], p: dict[str, Any]) -> None:
     for r in summary["rows"]:
         if r["status"] == "ok":
             require_true(f"{r['engine']} {r['key']}: timed runs identical", r["trials_identical"])
+    for e in summary.get("basilisk_side_by_side", {}).get("rows", []):
+        if e["status"] == "ok":
+            require_true(f"{e['engine']} {e['key']} beside {e['basilisk_engine']}: timed runs identical",
+                         e["trials_identical"])
     if study.no_divergence:
         require_true("nothing diverges", not summary["diverged"], str(summary["diverged"]))
         require_true("nothing is refused", not summary["refused"], str(summary["refused"]))
@@ -1036,8 +1126,7 @@ def run(study: Study, save_json: bool = True, results_dir=None, *,
         bsk_results, bsk_info = execute_basilisk(study, p)
     t_basilisk = time.perf_counter()
     summary = summarize(study, p, results, info)
-    summary["basilisk_side_by_side"] = side_by_side(study, p, summary["rows"], bsk_results, bsk_info, bsk_reason,
-                                                    results)
+    summary["basilisk_side_by_side"] = side_by_side(study, p, summary["rows"], bsk_results, bsk_info, bsk_reason)
     t_summary = time.perf_counter()
     figures = plot_results(summary)
     t_figures = time.perf_counter()

@@ -456,8 +456,8 @@ BASILISK_SHORT = {"basilisk_bsm": "Basilisk spacecraft", "basilisk_mjscene": "Ba
 
 def side_by_side_table(summary: dict[str, Any]) -> str:
     """Per configuration and engine: our wall time beside Basilisk's (same scheme, step and
-    tolerance), the speedup and the target; a note when Basilisk was not timed or ran a
-    shorter horizon (its wall time then scaled to ``tf``)."""
+    tolerance, timed in alternation), the speedup and the target; a note when Basilisk was not
+    timed or both ran a shorter horizon (the wall times then scaled to ``tf``)."""
     from ..reporting import markdown_table
 
     b = summary.get("basilisk_side_by_side")
@@ -474,12 +474,15 @@ def side_by_side_table(summary: dict[str, Any]) -> str:
     table = markdown_table(["configuration", "engine", "Basilisk's engine", "ours [s]", "Basilisk [s]",
                             "speedup", "target", "meets target", "final attitude ours vs Basilisk [rad]", "note"],
                            rows)
-    horizon = (f"Basilisk timed over the first {b['horizon_s']:g} s of the {b['tf_s']:g} s horizon and its wall time "
-               f"multiplied by {b['scale']:g} (per simulated second)" if b["scaled_to_tf"]
-               else f"both over the whole {b['tf_s']:g} s horizon")
+    horizon = (f"both over the first {b['horizon_s']:g} s of the {b['tf_s']:g} s horizon, the wall times multiplied "
+               f"by {b['scale']:g} (per simulated second) and the attitudes compared at {b['horizon_s']:g} s"
+               if b["scaled_to_tf"] else f"both over the whole {b['tf_s']:g} s horizon")
     which = "every configuration of the sweep with Basilisk's semantics" if b["configs"] == "all" \
         else "Basilisk's own list of configurations"
-    lines = [f"Basilisk timed on {which}; {horizon}. Benchmark numbers of a shared machine, reported, not asserted."]
+    trial = (f"trials of at least {b['min_trial_s']:g} s (a shorter run repeated back to back, timed as the mean)"
+             if b.get("min_trial_s") else "trials of one run each")
+    lines = [f"Basilisk timed on {which}, each configuration beside ours in one process, in alternating {trial}; "
+             f"{horizon}. Benchmark numbers of a shared machine, reported, not asserted."]
     for engine, s in b["per_engine"].items():
         if s["n_timed"]:
             lines.append(f"- **{ENGINE_SHORT[engine]}** vs {BASILISK_SHORT[s['basilisk_engine']]}: speedup "
