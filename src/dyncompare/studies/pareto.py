@@ -982,8 +982,8 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
                       "(Basilisk's, ours, Basilisk's, ...; each trial at least basilisk_min_trial_s of runs back to "
                       "back, timed as their mean) after one warm-up of one macro step each: the median of up to "
                       "timing_trials trials per side, fewer once Basilisk's hold timing_budget_s; recorders off, "
-                      "builds excluded. basilisk_wall_s on our rows: per tf (multiplied by tf / basilisk_tf when that "
-                      "is shorter). Benchmark numbers of a shared machine: reported, never asserted",
+                      "builds excluded. *_wall_measured_s: over basilisk_tf; ours_wall_s, basilisk_wall_s (also on our "
+                      "rows): per tf, multiplied by tf / basilisk_tf when that is shorter. Benchmark numbers of a shared machine: reported, never asserted",
         "rows": [], "per_engine": {}, "execution": None,
     }
     if results is None:
@@ -1017,7 +1017,7 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
         block["rows"].append(entry)
     for engine in ENGINES:
         sp = [e["speedup"] for e in block["rows"] if e["engine"] == engine and e["speedup"] is not None]
-        walls = [(e["ours_wall_s"], e["basilisk_wall_s"]) for e in block["rows"]
+        walls = [(e["ours_wall_measured_s"], e["basilisk_wall_measured_s"]) for e in block["rows"]
                  if e["engine"] == engine and e["speedup"] is not None]
         block["per_engine"][engine] = {
             "basilisk_engine": BASILISK_PAIRS[engine], "n_timed": len(sp), "target": SPEEDUP_TARGETS[engine],

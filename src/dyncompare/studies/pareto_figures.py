@@ -457,7 +457,7 @@ BASILISK_SHORT = {"basilisk_bsm": "Basilisk spacecraft", "basilisk_mjscene": "Ba
 def side_by_side_table(summary: dict[str, Any]) -> str:
     """Per configuration and engine: our wall time beside Basilisk's (same scheme, step and
     tolerance, timed in alternation), the speedup and the target; a note when Basilisk was not
-    timed or both ran a shorter horizon (the wall times then scaled to ``tf``)."""
+    timed or both ran a shorter horizon (the wall times are then those of the shorter one)."""
     from ..reporting import markdown_table
 
     b = summary.get("basilisk_side_by_side")
@@ -467,16 +467,15 @@ def side_by_side_table(summary: dict[str, Any]) -> str:
     for e in b["rows"]:
         diff = e["final_attitude_difference_rad"]
         rows.append([config_label(e), ENGINE_SHORT[e["engine"]], BASILISK_SHORT[e["basilisk_engine"]],
-                     _e(e["ours_wall_s"]), _e(e["basilisk_wall_s"]),
+                     _e(e["ours_wall_measured_s"]), _e(e["basilisk_wall_measured_s"]),
                      "-" if e["speedup"] is None else f"{e['speedup']:.3g}", f"{e['target']:g}",
                      "-" if e["meets_target"] is None else ("yes" if e["meets_target"] else "no"),
                      "-" if diff is None else _e(diff), e["status"] if e["status"] != "ok" else ""])
     table = markdown_table(["configuration", "engine", "Basilisk's engine", "ours [s]", "Basilisk [s]",
                             "speedup", "target", "meets target", "final attitude ours vs Basilisk [rad]", "note"],
                            rows)
-    horizon = (f"both over the first {b['horizon_s']:g} s of the {b['tf_s']:g} s horizon, the wall times multiplied "
-               f"by {b['scale']:g} (per simulated second) and the attitudes compared at {b['horizon_s']:g} s"
-               if b["scaled_to_tf"] else f"both over the whole {b['tf_s']:g} s horizon")
+    horizon = (f"both over the first {b['horizon_s']:g} s of the {b['tf_s']:g} s horizon (the wall times of that part, "
+               f"the attitudes compared at its end)" if b["scaled_to_tf"] else f"both over the whole {b['tf_s']:g} s horizon")
     which = "every configuration of the sweep with Basilisk's semantics" if b["configs"] == "all" \
         else "Basilisk's own list of configurations"
     trial = (f"trials of at least {b['min_trial_s']:g} s (a shorter run repeated back to back, timed as the mean)"
