@@ -500,8 +500,9 @@ def execute_basilisk(study: Study, p: dict[str, Any]) -> tuple[list[dict[str, An
     sweep); returns ``(results, run info)``."""
     specs = plan_basilisk(study, p)
     results: list[dict[str, Any]] = []
-    info = tasks.run_tasks(run_side_by_side_task, specs, p["n_workers"], p["scheduler"], results.append, assign=assign_workers,
-                           key_of=lambda s: f"{study.name}-{s['engine']}-{s['key']}", what="study", processes=True)
+    info = tasks.run_tasks(run_side_by_side_task, specs, p["n_workers"], p["scheduler"], results.append,
+                           assign=assign_workers, key_of=lambda s: f"{study.name}-{s['engine']}-{s['key']}",
+                           what="study", processes=True)
     return results, info
 
 
@@ -511,6 +512,18 @@ def _config_of(spec: dict[str, Any]) -> Config:
 
 def _is_stability_refusal(exc: ValueError) -> bool:
     return "stability limit" in str(exc)
+
+
+def _case_or_refused(spec: dict[str, Any], out: dict[str, Any], start: float) -> Case | None:
+    """The case of a task's spec, or None with ``out`` marked :data:`REFUSED_STABILITY` when
+    the case's own RK4 stability check refuses it (any other ``ValueError`` propagates)."""
+    try:
+        return case_for(study_of(spec["module"]), spec["params"], _config_of(spec))
+    except ValueError as exc:
+        if not _is_stability_refusal(exc):
+            raise
+        out.update(status="refused", message=f"{REFUSED_STABILITY}: {exc}", task_wall_s=time.perf_counter() - start)
+        return None
 
 
 def run_task(spec: dict[str, Any]) -> dict[str, Any]:
@@ -542,13 +555,8 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
                wall_trials_s=[], return_wait_trials_s=[], warmup_s=0.0, warmup_cpu_s=0.0, runs_cpu_s=0.0, build_s=0.0, sigma_BN=None, r_BN_N=None, rhs_evaluations=None,
                accepted=None, rejected=None, trials_identical=None)
     config = _config_of(spec)
-    study = study_of(spec["module"])
-    try:
-        case = case_for(study, spec["params"], config)
-    except ValueError as exc:
-        if not _is_stability_refusal(exc):
-            raise
-        out.update(status="refused", message=f"{REFUSED_STABILITY}: {exc}", task_wall_s=time.perf_counter() - start)
+    case = _case_or_refused(spec, out, start)
+    if case is None:
         return out
     planned = plan_run(case, spec["engine"])
     out["build_s"] = time.perf_counter() - start
@@ -620,12 +628,8 @@ def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
     for prefix in ("", "ours_"):
         out.update({f"{prefix}wall_s": None, f"{prefix}wall_trials_s": [], f"{prefix}repeats": [],
                     f"{prefix}sigma_BN": None, f"{prefix}trials_identical": None})
-    try:
-        case = case_for(study_of(spec["module"]), spec["params"], _config_of(spec))
-    except ValueError as exc:
-        if not _is_stability_refusal(exc):
-            raise
-        out.update(status="refused", message=f"{REFUSED_STABILITY}: {exc}", task_wall_s=time.perf_counter() - start)
+    case = _case_or_refused(spec, out, start)
+    if case is None:
         return out
     planned = {"theirs": plan_run(case, spec["engine"]), "ours": plan_run(case, spec["ours"])}
     out["build_s"] = time.perf_counter() - start
@@ -983,7 +987,8 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
                       "back, timed as their mean) after one warm-up of one macro step each: the median of up to "
                       "timing_trials trials per side, fewer once Basilisk's hold timing_budget_s; recorders off, "
                       "builds excluded. *_wall_measured_s: over basilisk_tf; ours_wall_s, basilisk_wall_s (also on our "
-                      "rows): per tf, multiplied by tf / basilisk_tf when that is shorter. Benchmark numbers of a shared machine: reported, never asserted",
+                      "rows): per tf, multiplied by tf / basilisk_tf when that is shorter. Benchmark numbers of a "
+                      "shared machine: reported, never asserted",
         "rows": [], "per_engine": {}, "execution": None,
     }
     if results is None:

@@ -474,8 +474,9 @@ def side_by_side_table(summary: dict[str, Any]) -> str:
     table = markdown_table(["configuration", "engine", "Basilisk's engine", "ours [s]", "Basilisk [s]",
                             "speedup", "target", "meets target", "final attitude ours vs Basilisk [rad]", "note"],
                            rows)
-    horizon = (f"both over the first {b['horizon_s']:g} s of the {b['tf_s']:g} s horizon (the wall times of that part, "
-               f"the attitudes compared at its end)" if b["scaled_to_tf"] else f"both over the whole {b['tf_s']:g} s horizon")
+    horizon = (f"both over the first {b['horizon_s']:g} s of the {b['tf_s']:g} s horizon (the wall times of that "
+               f"part, the attitudes compared at its end)" if b["scaled_to_tf"]
+               else f"both over the whole {b['tf_s']:g} s horizon")
     which = "every configuration of the sweep with Basilisk's semantics" if b["configs"] == "all" \
         else "Basilisk's own list of configurations"
     trial = (f"trials of at least {b['min_trial_s']:g} s (a shorter run repeated back to back, timed as the mean)"
