@@ -92,6 +92,17 @@ def test_notebook_parameters_match_the_library(name):
     assert not any(c.get("outputs") for c in nb["cells"] if c["cell_type"] == "code"), "stored without outputs"
 
 
+@pytest.mark.parametrize("name", list(notebooks()))
+def test_notebook_cells_have_unique_ids(name):
+    """nbformat 4.5: every cell carries an id, unique in its notebook (a missing one is a
+    warning of nbformat today and an error in its future versions)."""
+    nb = json.loads(notebooks()[name].notebook.read_text())
+    assert (nb["nbformat"], nb["nbformat_minor"]) >= (4, 5)
+    ids = [c.get("id") for c in nb["cells"]]
+    assert None not in ids, [i for i, x in enumerate(ids) if x is None]
+    assert len(set(ids)) == len(ids)
+
+
 def test_orbit_run_writes_the_contract_files(tmp_path):
     result = orbit.run(save_json=True, results_dir=tmp_path, dt=20.0)
     names = sorted(p.name for p in tmp_path.iterdir())
