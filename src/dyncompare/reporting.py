@@ -28,10 +28,21 @@ NUMBER_CELL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?( ?%)?")
 NUMBER_SPAN = '<span class="dc-num">{}</span>'
 
 
+#: a number in e-notation inside a longer cell (``rkf45 tol=1e-05``, ``2.89e-14 (near floor)``): where
+#: a narrow column breaks such a cell, it breaks after the exponent's hyphen unless the number is wrapped
+E_NUMBER = re.compile(r"(?<![\w.])[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?\d+(?![\w.])")
+
+
 def table_cell(value: Any) -> str:
-    """One cell of :func:`markdown_table`: :func:`format_value`, a number wrapped in :data:`NUMBER_SPAN`."""
+    """One cell of :func:`markdown_table`: :func:`format_value`; a cell that is one number wrapped
+    in :data:`NUMBER_SPAN`, and so is each number in e-notation of a text cell (not inside a
+    code span, nor in a cell that already holds markup)."""
     text = format_value(value)
-    return NUMBER_SPAN.format(text) if NUMBER_CELL.fullmatch(text) else text
+    if NUMBER_CELL.fullmatch(text):
+        return NUMBER_SPAN.format(text)
+    if "`" in text or "<" in text:
+        return text
+    return E_NUMBER.sub(lambda m: NUMBER_SPAN.format(m.group(0)), text)
 
 
 def markdown_table(header: list[str], rows: Iterable[Iterable[Any]]) -> str:
