@@ -120,6 +120,24 @@ def test_book_runtime_table_of_the_basilisk_benchmark(tmp_path):
     table = reporting.runtime_table(csv_path, book=True)
     assert "| scenarioCompareOrbit | 0.000312 | 0.0120 | 0.0150 | 0.0163 | 38.6 | 1.09 |" in table
     assert "above 1 ours is the faster one" in table
+    assert reporting.BASILISK_RANGE_NOTE not in table  # no trials in the JSON: no range, no note
+
+
+def test_book_runtime_table_of_the_basilisk_benchmark_shows_the_range_of_the_passes(tmp_path):
+    """With each pass's ratio in the JSON (bench-basilisk), a ratio cell is the ratio of the
+    medians, then the lowest and highest pass in one unbreakable bracket; the note says so."""
+    csv_path = tmp_path / "basilisk_runtime.csv"
+    csv_path.write_text("Case,BSM (ours) [s],Basilisk spacecraft [s],MuJoCo (ours) [s],Basilisk MJScene [s],"
+                        "Speedup BSM (Basilisk/ours),Speedup MuJoCo (MJScene/ours)\n"
+                        "scenarioCompareOrbit,0.0003,0.0120,0.0150,0.0163,40.00,1.09\n")
+    (tmp_path / "basilisk_runtime.json").write_text(json.dumps({"cases": {"scenarioCompareOrbit": {
+        "bsm_s": 0.000312, "basilisk_bsm_s": 0.01204, "mujoco_s": 0.01498, "basilisk_mjscene_s": 0.01631,
+        "speedup_bsm_trials": [36.01, 41.27, 38.6], "speedup_mujoco_trials": [1.2, 0.98, 1.09]}}}))
+    table = reporting.runtime_table(csv_path, book=True)
+    span = reporting.NUMBER_SPAN
+    assert (f"| scenarioCompareOrbit | 0.000312 | 0.0120 | 0.0150 | 0.0163 | 38.6 {span.format('(36.0–41.3)')} | "
+            f"1.09 {span.format('(0.980–1.20)')} |") in table
+    assert reporting.BASILISK_RANGE_NOTE in table
 
 
 def test_book_runtime_table_of_another_csv_rounds_its_numbers(tmp_path):

@@ -159,6 +159,12 @@ def test_benchmark_times_the_three_builds(monkeypatch, tmp_path):
     assert data["min_trial_s"] == 0.05
     repeats = data["cases"]["flex"]["repeats"]
     assert set(repeats) == set(BB.CHAIN_ENGINES) and min(repeats.values()) >= 1 and repeats["bsm"] > 1
+    # every trial's time per engine, and each ratio within each pass of the trials
+    flex_entry = data["cases"]["flex"]
+    assert {k: len(v) for k, v in flex_entry["trials_s"].items()} == {k: 1 for k in BB.CHAIN_ENGINES}
+    for ratio, (theirs, ours) in BB.RATIOS.items():
+        assert flex_entry[f"{ratio}_trials"] == [flex_entry["trials_s"][theirs][0] / flex_entry["trials_s"][ours][0]]
+    assert "speedup_ndof_trials" not in data["cases"]["hub"] and "speedup_mujoco_trials" in data["cases"]["hub"]
 
 
 def test_timing_puts_basilisks_three_builds_beside_ours(tmp_path):

@@ -5,11 +5,12 @@ side-by-side trial (:func:`dyncompare.timing.timed_trial`) that repeats until it
 from __future__ import annotations
 
 import math
+import re
 import time
 
 import pytest
 
-from dyncompare.timing import check_min_trial_s, time_interleaved, timed_trial
+from dyncompare.timing import check_min_trial_s, paired_ratios, time_interleaved, timed_trial
 
 
 class Counted:
@@ -32,6 +33,35 @@ def test_one_propagation_per_trial_by_default():
     assert med == {"a": 1.5e-3, "b": 2.5e-3}  # the reported times, not the wall time
     assert log == ["a", "b"] + ["a", "b"] * 3  # one warm-up each, then interleaved trials
     assert report["repeats"] == {"a": 1, "b": 1}
+    assert report["samples"] == {"a": [1.5e-3] * 3, "b": [2.5e-3] * 3}  # each trial, in order
+
+
+class Drifting:
+    """Reports the next time of a list on each call (after one warm-up value)."""
+
+    def __init__(self, times):
+        self.times = list(times)
+
+    def __call__(self):
+        return self.times.pop(0)
+
+
+def test_samples_pair_the_trials_of_one_pass():
+    """The machine slows 3x in the second pass: each engine's samples follow it, the ratio
+    within each pass stays 4, and the medians' ratio is 4 as well."""
+    runs = {"theirs": Drifting([9.0, 4.0, 12.0, 4.0]), "ours": Drifting([9.0, 1.0, 3.0, 1.0])}
+    report: dict = {}
+    med = time_interleaved(runs, 3, report=report)
+    assert report["samples"] == {"theirs": [4.0, 12.0, 4.0], "ours": [1.0, 3.0, 1.0]}
+    assert paired_ratios(report["samples"]["theirs"], report["samples"]["ours"]) == [4.0, 4.0, 4.0]
+    assert med["theirs"] / med["ours"] == 4.0
+
+
+@pytest.mark.parametrize("num, den, what", [([1.0], [1.0, 2.0], "equal length"), ([], [], "non-empty"),
+                                            ([1.0, 2.0], [1.0, 0.0], "> 0"), ([1.0], [math.nan], "> 0")])
+def test_paired_ratios_refuses_lists_that_do_not_pair(num, den, what):
+    with pytest.raises(ValueError, match=re.escape(what)):
+        paired_ratios(num, den)
 
 
 def test_short_propagations_repeat_to_fill_a_trial():

@@ -77,8 +77,9 @@ EXTRA_RUNTIME_CSVS = {
         "The same cases on Basilisk's spacecraft (back-substitution) and MJScene (MuJoCo), same RK4, step and "
         "horizon, under the same protocol (dyncompare bench-basilisk, part of make book), with trials of at least "
         "0.2 s (a shorter propagation is repeated back to back within its trial and timed as the mean; "
-        "basilisk_runtime.json records the repeats). Each ratio is "
-        "Basilisk's time over ours: above 1, our engine is faster.",
+        "basilisk_runtime.json records the repeats and every trial). Each ratio is "
+        "Basilisk's time over ours: above 1, our engine is faster; in brackets, its lowest and highest value "
+        "within one pass of the trials.",
     ),
     "scaling_runtime.csv": (
         "Cost per RK4 step against the number of panels",

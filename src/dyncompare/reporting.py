@@ -100,6 +100,11 @@ BASILISK_RATIO_NOTE = (
     "*Speedup BSM (Basilisk/ours)* is Basilisk's `spacecraft` time divided by our BSM's, *Speedup MuJoCo "
     "(MJScene/ours)* `MJScene`'s time divided by our MuJoCo engine's: above 1 ours is the faster one."
 )
+BASILISK_RANGE_NOTE = (
+    "In brackets: the lowest and highest value of the ratio within one pass of the interleaved trials "
+    "(each pass runs every engine once, one after the other), the spread of a single reading on this machine; "
+    "the ratio itself is that of the medians."
+)
 BASILISK_CHAIN_NOTE = (
     "For the hinged chains (scenarioCompareFlexPanels) Basilisk's spacecraft carries each chain as an "
     "nHingedRigidBodyStateEffector; *Basilisk NDOF* is the same spacecraft with spinningBodyNDOFStateEffector "
@@ -174,23 +179,37 @@ def _scenario_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], l
 def _basilisk_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], list[str]]:
     cases = (sidecar or {}).get("cases", {})
     keys = ("bsm_s", "basilisk_bsm_s", "mujoco_s", "basilisk_mjscene_s")
-    out, from_csv = [], False
+    out, from_csv, ranged = [], False, False
     for row in rows:
         c = cases.get(row[0]) if isinstance(cases, dict) else None
         if isinstance(c, dict) and all(k in c for k in keys):
             times = [float(c[k]) for k in keys]
-            ratios = [times[1] / times[0], times[3] / times[2]]
+            ratios = [_ratio_cell(times[1] / times[0], c.get("speedup_bsm_trials")),
+                      _ratio_cell(times[3] / times[2], c.get("speedup_mujoco_trials"))]
             # columns after the seventh (Basilisk's NDOF build of a chain case, "-" otherwise)
-            extra = ([significant(float(c["basilisk_ndof_s"])), significant(float(c["basilisk_ndof_s"]) / times[0])]
+            extra = ([significant(float(c["basilisk_ndof_s"])),
+                      _ratio_cell(float(c["basilisk_ndof_s"]) / times[0], c.get("speedup_ndof_trials"))]
                      if "basilisk_ndof_s" in c else list(row[7:]))
-            out.append([row[0]] + [significant(v) for v in times + ratios] + extra)
+            ranged = ranged or any(f"{k}_trials" in c for k in ("speedup_bsm", "speedup_mujoco"))
+            out.append([row[0]] + [significant(v) for v in times] + ratios + extra)
         else:  # the CSV's own digits
             from_csv = True
             out.append(list(row))
-    notes = [BASILISK_RATIO_NOTE] + ([CSV_PRECISION_NOTE] if from_csv else [])
+    notes = ([BASILISK_RATIO_NOTE] + ([BASILISK_RANGE_NOTE] if ranged else [])
+             + ([CSV_PRECISION_NOTE] if from_csv else []))
     if len(header) > 7:
         notes.insert(1, BASILISK_CHAIN_NOTE)
     return header, out, notes
+
+
+def _ratio_cell(ratio: float, trials: Any) -> str:
+    """A ratio of medians, followed by the range of its per-pass values ``(lo–hi)`` (kept on
+    one line, :data:`NUMBER_SPAN`) when the JSON has them (``speedup_*_trials`` of
+    ``dyncompare bench-basilisk``)."""
+    cell = significant(ratio)
+    if isinstance(trials, list) and len(trials) > 1 and all(isinstance(v, (int, float)) for v in trials):
+        cell += " " + NUMBER_SPAN.format(f"({significant(min(trials))}–{significant(max(trials))})")
+    return cell
 
 
 def _number_or_text(text: str) -> str:

@@ -48,7 +48,10 @@ def time_interleaved(runs: dict[str, Callable[[], object]], trials: int, min_tri
         a second, a 5 ms propagation samples one moment while a 200 ms one beside it spans
         many; with trials of comparable length the two engines of a ratio see the same machine.
     report : dict, optional
-        Receives ``"repeats"``: engine name -> propagations per trial.
+        Receives ``"repeats"``: engine name -> propagations per trial, and ``"samples"``:
+        engine name -> each trial's time [s], in trial order (trial ``i`` of every engine
+        ran within the same pass, so two engines' ``i``-th samples form a pair; see
+        :func:`paired_ratios`).
     """
     if trials < 1:
         raise ValueError(f"parameter 'timing_trials' = {trials!r} is invalid: expected an integer >= 1")
@@ -71,7 +74,27 @@ def time_interleaved(runs: dict[str, Callable[[], object]], trials: int, min_tri
             samples[name].append(total / repeats[name])
     if report is not None:
         report["repeats"] = repeats
+        report["samples"] = samples
     return {k: statistics.median(v) for k, v in samples.items()}
+
+
+def paired_ratios(numerator: list[float], denominator: list[float]) -> list[float]:
+    """``numerator[i] / denominator[i]`` for each trial ``i`` of :func:`time_interleaved`'s
+    samples: the ratio within one pass of the interleaved trials, where both engines saw the
+    machine at nearly the same moment. Their spread shows how far one reading of a ratio
+    can move on this machine; the reported ratio stays the ratio of the medians.
+
+    Raises
+    ------
+    ValueError
+        If the lists differ in length or are empty, or a denominator is not > 0.
+    """
+    if len(numerator) != len(denominator) or not numerator:
+        raise ValueError(f"paired_ratios needs two non-empty lists of equal length, got {len(numerator)} "
+                         f"and {len(denominator)} samples")
+    if not all(d > 0.0 for d in denominator):
+        raise ValueError(f"paired_ratios: every denominator sample must be > 0, got {denominator!r}")
+    return [n / d for n, d in zip(numerator, denominator)]
 
 
 def timed_trial(fn: Callable[[], object], min_trial_s: float = 0.0) -> tuple[float, list[object]]:

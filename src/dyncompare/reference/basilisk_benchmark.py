@@ -6,7 +6,9 @@ gives the case to time, e.g. scenarioCompareFlexPanels' first ``timing_steps`` s
 the given parameters: our BSM, Basilisk ``spacecraft``, our MuJoCo engine, Basilisk
 ``MJScene``, all built from the one case by the runner, on RK4 with the same step and
 horizon, recorders off, setup excluded, one warm-up, interleaved trials, median (the
-:ref:`runtime protocol <conventions-runtime>`). Each trial lasts at least ``min_trial_s``
+:ref:`runtime protocol <conventions-runtime>`); each ratio is the ratio of the medians, and
+the JSON keeps every trial's time (``trials_s``) and each ratio within each pass of the
+trials (``speedup_*_trials``), whose range the book shows beside the ratio. Each trial lasts at least ``min_trial_s``
 (:data:`~dyncompare.timing.SIDE_BY_SIDE_MIN_TRIAL_S`): a propagation shorter than that is repeated back to back within the
 trial and timed as the mean, so that our 5 ms runs and Basilisk's 100 ms runs beside them
 are measured over stretches of the machine's time of similar length (its speed drifts by up
@@ -27,7 +29,7 @@ from ..io import ResultSet, json_text
 from ..paths import resolve_results_dir
 from ..runner import plan
 from ..scenarios.registry import SCENARIOS
-from ..timing import SIDE_BY_SIDE_MIN_TRIAL_S, check_min_trial_s, machine_description, time_interleaved
+from ..timing import SIDE_BY_SIDE_MIN_TRIAL_S, check_min_trial_s, machine_description, paired_ratios, time_interleaved
 
 HEADER = ["Case", "BSM (ours) [s]", "Basilisk spacecraft [s]", "MuJoCo (ours) [s]", "Basilisk MJScene [s]",
           "Speedup BSM (Basilisk/ours)", "Speedup MuJoCo (MJScene/ours)", "Basilisk NDOF [s]",
@@ -36,6 +38,12 @@ ENGINES = ("bsm", "basilisk_bsm", "mujoco", "basilisk_mjscene")
 #: a case with chains: the engine run for each column key (Basilisk's BSM as nHinged, plus its NDOF build)
 CHAIN_ENGINES = {"bsm": "bsm", "basilisk_bsm": "basilisk_nhinged", "mujoco": "mujoco",
                  "basilisk_mjscene": "basilisk_mjscene", "basilisk_ndof": "basilisk_ndof"}
+
+
+#: each ratio of an entry: (Basilisk's engine, ours); ``<ratio>_trials`` holds its value
+#: within each pass of the interleaved trials (:func:`~dyncompare.timing.paired_ratios`)
+RATIOS = {"speedup_bsm": ("basilisk_bsm", "bsm"), "speedup_mujoco": ("basilisk_mjscene", "mujoco"),
+          "speedup_ndof": ("basilisk_ndof", "bsm")}
 
 
 def timed_cases(params: dict[str, dict[str, Any]] | None = None) -> list[tuple[str, Any]]:
@@ -81,7 +89,12 @@ def run_benchmark(trials: int = 5, results_dir=None, params: dict[str, dict[str,
         report: dict[str, Any] = {}
         med = time_interleaved({e: r.execute for e, r in runs.items()}, trials, min_trial_s, report)
         ratio_bsm = med["basilisk_bsm"] / med["bsm"]
-        entry = {**{f"{k}_s": v for k, v in med.items()}, "speedup_bsm": ratio_bsm, "repeats": report["repeats"]}
+        samples = report["samples"]
+        entry = {**{f"{k}_s": v for k, v in med.items()}, "speedup_bsm": ratio_bsm, "repeats": report["repeats"],
+                 "trials_s": samples}
+        for ratio, (theirs, ours) in RATIOS.items():
+            if theirs in samples:
+                entry[f"{ratio}_trials"] = paired_ratios(samples[theirs], samples[ours])
         row = [name, f"{med['bsm']:.4f}", f"{med['basilisk_bsm']:.4f}", f"{med['mujoco']:.4f}", "-",
                f"{ratio_bsm:.2f}", "-", "-", "-"]
         if "basilisk_mjscene" in med:
