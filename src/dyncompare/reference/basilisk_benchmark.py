@@ -8,13 +8,14 @@ the given parameters: our BSM, Basilisk ``spacecraft``, our MuJoCo engine, Basil
 horizon, recorders off, setup excluded, one warm-up, interleaved trials, median (the
 :ref:`runtime protocol <conventions-runtime>`); each ratio is the ratio of the medians, and
 the JSON keeps every trial's time (``trials_s``) and each ratio within each pass of the
-trials (``speedup_*_trials``), whose range the book shows beside the ratio. Each trial lasts at least ``min_trial_s``
-(:data:`~dyncompare.timing.SIDE_BY_SIDE_MIN_TRIAL_S`): a propagation shorter than that is repeated back to back within the
-trial and timed as the mean, so that our 5 ms runs and Basilisk's 100 ms runs beside them
-are measured over stretches of the machine's time of similar length (its speed drifts by up
-to 1.8x over fractions of a second); the JSON records the repeats. A case with hinged chains runs Basilisk's
-three builds of it: ``spacecraft`` with ``nHingedRigidBodyStateEffector`` chains (the
-"Basilisk spacecraft" column), ``MJScene``, and ``spacecraft`` with
+trials (``speedup_*_trials``), whose range the book shows beside the ratio. Each trial
+lasts at least ``min_trial_s`` (:data:`~dyncompare.timing.SIDE_BY_SIDE_MIN_TRIAL_S`): a
+propagation shorter than that is repeated back to back within the trial and timed as the
+mean, so that our 5 ms runs and Basilisk's 100 ms runs beside them are measured over
+stretches of the machine's time of similar length (its speed drifts by up to 1.8x over
+fractions of a second); the JSON records the repeats. A case with hinged chains runs
+Basilisk's three builds of it: ``spacecraft`` with ``nHingedRigidBodyStateEffector`` chains
+(the "Basilisk spacecraft" column), ``MJScene``, and ``spacecraft`` with
 ``spinningBodyNDOFStateEffector`` chains (the last two columns, "-" for the other cases).
 Written to ``results/basilisk_runtime.csv`` with the machine description beside it.
 """
