@@ -597,6 +597,8 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
 
 #: the two sides of a side-by-side task: Basilisk's engine (the spec's ``engine``) and ours (its ``ours``)
 SIDES = ("theirs", "ours")
+#: the prefix of each side's keys in a side-by-side result
+SIDE_PREFIX = {"theirs": "", "ours": "ours_"}
 
 
 def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
@@ -625,7 +627,7 @@ def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
     start = time.perf_counter()
     out: dict[str, Any] = {k: v for k, v in spec.items() if k != "params"}
     out.update(pid=os.getpid(), worker=tasks.worker_id(), status="ok", message=None, build_s=0.0)
-    for prefix in ("", "ours_"):
+    for prefix in SIDE_PREFIX.values():
         out.update({f"{prefix}wall_s": None, f"{prefix}wall_trials_s": [], f"{prefix}repeats": [],
                     f"{prefix}sigma_BN": None, f"{prefix}trials_identical": None})
     case = _case_or_refused(spec, out, start)
@@ -645,14 +647,14 @@ def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
             for side in SIDES:
                 mean, runs = timed_trial(planned[side].execute, spec["min_trial_s"])
                 means[side].append(mean)
-                out[("" if side == "theirs" else "ours_") + "repeats"].append(len(runs))
+                out[SIDE_PREFIX[side] + "repeats"].append(len(runs))
                 finals[side] += [np.asarray(tr.final.sigma_BN[0]) for tr in runs]
     except Exception as exc:  # noqa: BLE001 - every raised error of a propagation is a divergence
         out.update(status="diverged", message=f"{side}: {type(exc).__name__}: {exc}",
                    task_wall_s=time.perf_counter() - start)
         return out
     for side in SIDES:
-        prefix = "" if side == "theirs" else "ours_"
+        prefix = SIDE_PREFIX[side]
         sigma = finals[side][0]
         if not np.all(np.isfinite(sigma)):
             out.update(status="diverged", message=f"{side}: non-finite final state")
