@@ -135,8 +135,8 @@ def test_book_runtime_table_of_the_basilisk_benchmark_shows_the_range_of_the_pas
         "speedup_bsm_trials": [36.01, 41.27, 38.6], "speedup_mujoco_trials": [1.2, 0.98, 1.09]}}}))
     table = reporting.runtime_table(csv_path, book=True)
     span = reporting.NUMBER_SPAN
-    assert (f"| scenarioCompareOrbit | 0.000312 | 0.0120 | 0.0150 | 0.0163 | 38.6 {span.format('(36.0–41.3)')} | "
-            f"1.09 {span.format('(0.980–1.20)')} |") in table
+    assert (f"| scenarioCompareOrbit | 0.000312 | 0.0120 | 0.0150 | 0.0163 | {span.format('38.6 (36.0–41.3)')} | "
+            f"{span.format('1.09 (0.980–1.20)')} |") in table
     assert reporting.BASILISK_RANGE_NOTE in table
 
 

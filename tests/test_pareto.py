@@ -316,6 +316,9 @@ def test_reduced_sweep_side_by_side_with_basilisk(reduced):
         assert e["status"] == "ok" and e["speedup"] > 0 and e["basilisk_wall_s"] > 0 and e["trials_identical"]
         assert e["speedup"] == e["basilisk_wall_measured_s"] / e["ours_wall_measured_s"]  # the same task's trials
         assert len(e["ours_repeats"]) == len(e["basilisk_repeats"]) >= 1
+        # the speedup within each pass: Basilisk's trial over ours beside it
+        assert e["speedup_trials"] == [t / o for t, o in zip(e["basilisk_wall_trials_s"], e["ours_wall_trials_s"])]
+        assert min(e["speedup_trials"]) <= e["speedup"] <= max(e["speedup_trials"])
         if e["engine"] == "bsm" or e["tol"] is None:
             assert e["final_attitude_difference_rad"] < 1e-13, e
         else:
@@ -323,6 +326,39 @@ def test_reduced_sweep_side_by_side_with_basilisk(reduced):
     timed = {(r["key"], r["engine"]): r for r in result.summary["rows"] if r["speedup_vs_basilisk"] is not None}
     assert set(timed) == {(e["key"], e["engine"]) for e in b["rows"]}
     assert all(b["per_engine"][e]["n_timed"] == len(keys) for e in pareto.ENGINES)
+    for engine, s in b["per_engine"].items():
+        passes = [e["speedup_trials"] for e in b["rows"] if e["engine"] == engine]
+        assert s["n_meeting_target_every_pass"] == sum(min(t) >= s["target"] for t in passes)
+        assert s["n_meeting_target_no_pass"] == sum(max(t) < s["target"] for t in passes)
+        assert s["n_meeting_target_every_pass"] <= s["n_meeting_target"] <= s["n_timed"] - s["n_meeting_target_no_pass"]
+
+
+def test_side_by_side_table_shows_the_range_of_the_passes():
+    """A speedup measured over several passes is shown with its lowest and highest pass in
+    one unbreakable bracket, and the per-engine line counts the configurations that met the
+    target on every pass and on none; a one-pass speedup is shown alone."""
+    from dyncompare.reporting import NUMBER_SPAN
+    from dyncompare.studies.pareto_figures import side_by_side_table
+
+    p = rw.validate_parameters(include_basilisk=False)
+    row = {"key": "rk4|0.1|None|basilisk", "scheme": "rk4", "dt_s": 0.1, "tol": None, "variant": "basilisk",
+           "engine": "mujoco", "wall_s": 0.5}
+    res = {"key": row["key"], "scheme": "rk4", "dt": 0.1, "tol": None, "engine": "basilisk_mjscene", "ours": "mujoco",
+           "status": "ok", "message": None, "wall_s": 3.0, "wall_trials_s": [2.0, 3.0, 4.0], "repeats": [1, 1, 1],
+           "ours_wall_s": 1.0, "ours_wall_trials_s": [1.0, 1.0, 1.0], "ours_repeats": [2, 2, 2],
+           "trials_identical": True, "ours_trials_identical": True, "sigma_BN": [0.1, 0.0, 0.0],
+           "ours_sigma_BN": [0.1, 0.0, 0.0]}
+    one = {**res, "key": "rk4|0.2|None|basilisk", "dt": 0.2, "wall_trials_s": [2.0], "ours_wall_trials_s": [1.0],
+           "wall_s": 2.0, "repeats": [1], "ours_repeats": [1]}
+    b = pareto.side_by_side(rw.STUDY, p, [row], [res, one], {"mode": "local_cluster"}, None)
+    assert {e["key"]: e["speedup_trials"] for e in b["rows"]} == {res["key"]: [2.0, 3.0, 4.0], one["key"]: [2.0]}
+    s = b["per_engine"]["mujoco"]
+    assert (s["n_meeting_target"], s["n_meeting_target_every_pass"], s["n_meeting_target_no_pass"]) == (1, 0, 1)
+    text = side_by_side_table({"basilisk_side_by_side": b})
+    assert "| " + NUMBER_SPAN.format("3 (2–4)") + " | " + NUMBER_SPAN.format("2.5") + " | yes |" in text
+    assert "| " + NUMBER_SPAN.format("2") + " | " + NUMBER_SPAN.format("2.5") + " | no |" in text
+    assert "1 of 2 configurations at or above the target 2.5x (0 on every pass of the trials, 1 on none)" in text
+    assert "lowest and highest value within one pass" in text
 
 
 def test_side_by_side_without_basilisk_says_why():

@@ -208,7 +208,7 @@ def _ratio_cell(ratio: float, trials: Any) -> str:
     ``dyncompare bench-basilisk``)."""
     cell = significant(ratio)
     if isinstance(trials, list) and len(trials) > 1 and all(isinstance(v, (int, float)) for v in trials):
-        cell += " " + NUMBER_SPAN.format(f"({significant(min(trials))}–{significant(max(trials))})")
+        return NUMBER_SPAN.format(f"{cell} ({significant(min(trials))}–{significant(max(trials))})")
     return cell
 
 

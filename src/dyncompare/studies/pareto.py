@@ -67,7 +67,7 @@ from ..io import write_csv_rows
 from ..runner import plan as plan_run
 from ..scenarios.common import CheckFailed, ScenarioResult, require, require_true, summary_header
 from ..scenarios.parameters import Param, validate
-from ..timing import SIDE_BY_SIDE_MIN_TRIAL_S, machine_description, timed_trial
+from ..timing import SIDE_BY_SIDE_MIN_TRIAL_S, machine_description, paired_ratios, timed_trial
 from . import tasks
 
 ENGINES = ("bsm", "mujoco")
@@ -970,7 +970,10 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
     :data:`SPEEDUP_TARGETS`. Benchmark numbers: reported, never asserted. Adds
     ``basilisk_engine``, ``basilisk_wall_s`` (per ``tf``: scaled by ``tf / basilisk_tf`` when
     that is shorter) and ``speedup_vs_basilisk`` to each of our ``rows`` (None where
-    Basilisk was not timed). ``final_attitude_difference_rad`` is the principal angle between
+    Basilisk was not timed); ``speedup_trials`` is the speedup within each pass of the
+    alternating trials (:func:`~dyncompare.timing.paired_ratios`), and the per-engine counts
+    say how many configurations met the target on every pass and on none.
+    ``final_attitude_difference_rad`` is the principal angle between
     Basilisk's and our final attitude of the configuration after ``basilisk_tf`` (the
     validation of the builders, at each point of the sweep); ``ours_sweep_wall_s`` our
     sweep's own wall time of the point (over ``tf``, timed beside the other worker's
@@ -1011,6 +1014,8 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
                  "ours_sweep_wall_s": None if ours is None else ours["wall_s"],
                  "trials_identical": res["trials_identical"] and res["ours_trials_identical"],
                  "speedup": res["wall_s"] / res["ours_wall_s"] if timed else None,
+                 "speedup_trials": (paired_ratios(res["wall_trials_s"], res["ours_wall_trials_s"])
+                                    if timed and len(res["wall_trials_s"]) == len(res["ours_wall_trials_s"]) else None),
                  "target": SPEEDUP_TARGETS[res["ours"]], "meets_target": None,
                  "final_attitude_difference_rad": None}
         if timed:
@@ -1026,10 +1031,13 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
         sp = [e["speedup"] for e in block["rows"] if e["engine"] == engine and e["speedup"] is not None]
         walls = [(e["ours_wall_measured_s"], e["basilisk_wall_measured_s"]) for e in block["rows"]
                  if e["engine"] == engine and e["speedup"] is not None]
+        passes = [e["speedup_trials"] for e in block["rows"] if e["engine"] == engine and e["speedup_trials"]]
         block["per_engine"][engine] = {
             "basilisk_engine": BASILISK_PAIRS[engine], "n_timed": len(sp), "target": SPEEDUP_TARGETS[engine],
             "speedup_min": min(sp) if sp else None, "speedup_median": statistics.median(sp) if sp else None,
             "speedup_max": max(sp) if sp else None, "n_meeting_target": sum(v >= SPEEDUP_TARGETS[engine] for v in sp),
+            "n_meeting_target_every_pass": sum(min(t) >= SPEEDUP_TARGETS[engine] for t in passes),
+            "n_meeting_target_no_pass": sum(max(t) < SPEEDUP_TARGETS[engine] for t in passes),
             "ours_wall_sum_s": float(sum(w[0] for w in walls)), "basilisk_wall_sum_s": float(sum(w[1] for w in walls)),
             "not_timed": [e["key"] for e in block["rows"] if e["engine"] == engine and e["speedup"] is None]}
     block["execution"] = {k: info[k] for k in ("mode", "workers", "startup_s", "wall_s", "teardown_s") if k in info}

@@ -468,7 +468,7 @@ def side_by_side_table(summary: dict[str, Any]) -> str:
         diff = e["final_attitude_difference_rad"]
         rows.append([config_label(e), ENGINE_SHORT[e["engine"]], BASILISK_SHORT[e["basilisk_engine"]],
                      _e(e["ours_wall_measured_s"]), _e(e["basilisk_wall_measured_s"]),
-                     "-" if e["speedup"] is None else f"{e['speedup']:.3g}", f"{e['target']:g}",
+                     _speedup_cell(e), f"{e['target']:g}",
                      "-" if e["meets_target"] is None else ("yes" if e["meets_target"] else "no"),
                      "-" if diff is None else _e(diff), e["status"] if e["status"] != "ok" else ""])
     table = markdown_table(["configuration", "engine", "Basilisk's engine", "ours [s]", "Basilisk [s]",
@@ -488,6 +488,30 @@ def side_by_side_table(summary: dict[str, Any]) -> str:
             lines.append(f"- **{ENGINE_SHORT[engine]}** vs {BASILISK_SHORT[s['basilisk_engine']]}: speedup "
                          f"{s['speedup_min']:.3g} to {s['speedup_max']:.3g} (median {s['speedup_median']:.3g}); "
                          f"{s['n_meeting_target']} of {s['n_timed']} configurations at or above the target "
-                         f"{s['target']:g}x; summed wall time {s['ours_wall_sum_s']:.3g} s (ours) vs "
-                         f"{s['basilisk_wall_sum_s']:.3g} s (Basilisk).")
+                         f"{s['target']:g}x{_passes_text(s)}; summed wall time {s['ours_wall_sum_s']:.3g} s (ours) "
+                         f"vs {s['basilisk_wall_sum_s']:.3g} s (Basilisk).")
+    if any(e.get("speedup_trials") and len(e["speedup_trials"]) > 1 for e in b["rows"]):
+        lines.append("\nIn brackets after a speedup: its lowest and highest value within one pass of the trials "
+                     "(Basilisk's trial and ours beside it), how far one reading moves on this machine.")
     return table + "\n\n" + "\n".join(lines)
+
+
+def _speedup_cell(e: dict[str, Any]) -> str:
+    """A side-by-side speedup, with the range of its passes when there are several (the
+    cell kept on one line)."""
+    from ..reporting import NUMBER_SPAN
+
+    if e["speedup"] is None:
+        return "-"
+    trials = e.get("speedup_trials") or []
+    if len(trials) < 2:
+        return f"{e['speedup']:.3g}"
+    return NUMBER_SPAN.format(f"{e['speedup']:.3g} ({min(trials):.3g}–{max(trials):.3g})")
+
+
+def _passes_text(s: dict[str, Any]) -> str:
+    """How many configurations met the target on every pass of the trials and on none."""
+    if "n_meeting_target_every_pass" not in s:
+        return ""
+    return (f" ({s['n_meeting_target_every_pass']} on every pass of the trials, "
+            f"{s['n_meeting_target_no_pass']} on none)")
