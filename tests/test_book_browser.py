@@ -693,6 +693,23 @@ def test_runtime_cases_named_by_scenario_read_as_words(book_ext, tmp_path):
     assert rows == [["Two-body orbit", "0.00110", "0.0120"], ["Multibody spacecraft in orbit, compact", "0.0503", "1.01"]]
 
 
+def test_basilisk_runtime_ratios_show_the_range_of_their_passes(book_ext, tmp_path):
+    """With each pass's ratio in basilisk_runtime.json, a ratio cell reads the CSV's ratio and
+    then the lowest and highest pass; a ratio with one pass, or a case the JSON lacks, stays alone."""
+    path = tmp_path / "basilisk_runtime.csv"
+    path.write_text("Case,BSM (ours) [s],Basilisk spacecraft [s],MuJoCo (ours) [s],Basilisk MJScene [s],"
+                    "Speedup BSM (Basilisk/ours),Speedup MuJoCo (MJScene/ours)\n"
+                    "scenarioCompareOrbit,0.0003,0.0120,0.0150,0.0163,40.00,1.09\n"
+                    "scenarioCompareTorque orbiting,0.0086,0.1475,0.0359,0.1502,17.07,4.18\n")
+    (tmp_path / "basilisk_runtime.json").write_text(json.dumps({"cases": {"scenarioCompareOrbit": {
+        "speedup_bsm_trials": [36.01, 41.27, 38.6], "speedup_mujoco_trials": [1.09]}}}))
+    header, rows = book_ext.runtime_rows(path)
+    assert rows[0][5:] == ["40.0 (36.0–41.3)", "1.09"]
+    assert rows[1][5:] == ["17.1", "4.18"]
+    (tmp_path / "basilisk_runtime.json").unlink()
+    assert book_ext.runtime_rows(path)[1][0][5:] == ["40.0", "1.09"]
+
+
 def _results(tmp_path: Path, with_basilisk: bool) -> Path:
     (tmp_path / "scenarioCompareOrbit.json").write_text(json.dumps({
         "parameters": {"dt": 10.0}, "bsm_vs_kepler_max_m": 0.0304679, "cross_engine_position_max_m": 5.1875e-8}))

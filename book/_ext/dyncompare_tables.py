@@ -78,8 +78,9 @@ EXTRA_RUNTIME_CSVS = {
         "horizon, under the same protocol (dyncompare bench-basilisk, part of make book), with trials of at least "
         "0.2 s (a shorter propagation is repeated back to back within its trial and timed as the mean; "
         "basilisk_runtime.json records the repeats and every trial). Each ratio is "
-        "Basilisk's time over ours: above 1, our engine is faster; in brackets, its lowest and highest value "
-        "within one pass of the trials.",
+        "Basilisk's time over ours: above 1, our engine is faster; in brackets, where recorded, its lowest and "
+        "highest value within one pass of the trials (a pass runs every engine of the case once), how far a single "
+        "reading moves on this machine.",
     ),
     "scaling_runtime.csv": (
         "Cost per RK4 step against the number of panels",
@@ -384,16 +385,52 @@ def readable_case(case: str, titles: dict[str, str]) -> str:
     return short_title(titles[name]) + (f", {regime_label(rest.strip())}" if rest.strip() else "")
 
 
+#: a ratio column of ``basilisk_runtime.csv`` -> the key of its per-pass values in the JSON beside it
+PASS_RATIOS = {"Speedup BSM (Basilisk/ours)": "speedup_bsm_trials",
+               "Speedup MuJoCo (MJScene/ours)": "speedup_mujoco_trials",
+               "Speedup BSM (NDOF/ours)": "speedup_ndof_trials"}
+
+
+def pass_ranges(path: Path) -> dict[str, dict[str, str]]:
+    """Case -> ratio column -> ``"(lo–hi)"``: the lowest and highest per-pass value of each
+    ratio, from the JSON beside the CSV (``dyncompare bench-basilisk``); empty without it."""
+    data, _ = read_json(path.with_suffix(".json"))
+    cases = (data or {}).get("cases")
+    out: dict[str, dict[str, str]] = {}
+    if not isinstance(cases, dict):
+        return out
+    for case, entry in cases.items():
+        if not isinstance(entry, dict):
+            continue
+        for column, key in PASS_RATIOS.items():
+            values = entry.get(key)
+            if isinstance(values, list) and len(values) > 1 and all(isinstance(v, (int, float)) for v in values):
+                out.setdefault(case, {})[column] = f"({format_value(float(min(values)))}–{format_value(float(max(values)))})"
+    return out
+
+
 def runtime_rows(path: Path, titles: dict[str, str] | None = None) -> tuple[list[str], list[list[str]]]:
     """A runtime CSV for the book: every number to three significant figures; where the
     CSV has Basilisk's ``Speedup (BSM/MuJoCo)`` (BSM time over MuJoCo time, written to two
     decimals), the ratio is recomputed from the seconds and its inverse ``MuJoCo/BSM`` is
-    added beside it. Empty CSV cells read :data:`ABSENT`; a first column naming a
-    scenario is put in words (:func:`readable_case`, ``titles``: scenario -> title)."""
+    added beside it; a ratio of ``basilisk_runtime.csv`` is followed by the range of its
+    passes where the JSON beside it has them (:func:`pass_ranges`). Empty CSV cells read
+    :data:`ABSENT`; a first column naming a scenario is put in words (:func:`readable_case`,
+    ``titles``: scenario -> title)."""
     header, rows = read_csv(path)
+    ranges = pass_ranges(path)
+    columns = {i: c for i, c in enumerate(header) if c in PASS_RATIOS}
+    ranged = []
+    for row in rows:
+        cells = [format_text_number(c) if c.strip() else ABSENT for c in row]
+        for i, column in columns.items():
+            extra = ranges.get(row[0], {}).get(column)
+            if extra and cells[i] != ABSENT:
+                cells[i] = f"{cells[i]} {extra}"
+        ranged.append([readable_case(row[0], titles or {}), *cells[1:]])
     rows = [[readable_case(row[0], titles or {}), *row[1:]] for row in rows]
     if SPEEDUP not in header or "BSM [s]" not in header or "MuJoCo [s]" not in header:
-        return header, [[format_text_number(c) if c.strip() else ABSENT for c in row] for row in rows]
+        return header, ranged
     i_bsm, i_mj, i_speed = header.index("BSM [s]"), header.index("MuJoCo [s]"), header.index(SPEEDUP)
     out = []
     for row in rows:
