@@ -1,15 +1,32 @@
-"""Every scenario's JSON at the defaults is the one saved before the Case redesign, bit for bit.
+"""Every scenario's JSON at the defaults is the one saved before the Case redesign.
 
 ``tests/data/baseline/`` holds the JSON summaries written by the scenarios at their
-defaults before the library was rebuilt around :class:`~dyncompare.case.Case`. Every
-number must be identical; the only allowed differences are named here, each with the
-commit that introduced it and why, and so are the parameters a scenario is run with when
-its defaults changed on purpose (``BASELINE_OVERRIDES``).
+defaults before the library was rebuilt around :class:`~dyncompare.case.Case`. The only
+allowed differences are named here, each with the commit that introduced it and why, and so
+are the parameters a scenario is run with when its defaults changed on purpose
+(``BASELINE_OVERRIDES``).
+
+Two tests per scenario, from one run:
+
+- ``test_json_at_defaults_is_unchanged``: every number within the round-off that separates
+  two machines (:func:`within_round_off`), every other value equal; this holds on any x86-64
+  machine and fails on any change of behaviour beyond round-off;
+- ``test_json_at_defaults_is_bit_for_bit``: every number identical. The baseline was written
+  on one kind of CPU; another kind rounds some operations differently, and the metrics that
+  sit at the round-off floor amplify that (seen on
+  2026-12-17: an AMD EPYC without AVX-512, where numpy dispatches to its X86_V3 kernels, gave
+  scenarioCompareTorque's MuJoCo momentum error 8.625699451774539e-10 against the baseline's
+  8.625698515228628e-10, the same run at f33058f as at the current commit). Where the numbers
+  differ only within that round-off, the test is *skipped* with the count and the largest
+  difference, so the summary says the bit-for-bit comparison could not be made on this
+  machine; a larger difference fails.
 """
 
 from __future__ import annotations
 
 import json
+import math
+import re
 from pathlib import Path
 
 import pytest
@@ -89,11 +106,83 @@ def test_every_scenario_has_a_baseline_or_a_reason():
     assert missing == set(WITHOUT_BASELINE) & set(SCENARIOS), f"no baseline and no reason for {sorted(missing)}"
 
 
-@pytest.mark.parametrize("name", sorted(n for n in SCENARIOS if n not in WITHOUT_BASELINE))
-def test_json_at_defaults_is_unchanged(name, tmp_path):
-    baseline = BASELINE / f"{name}.json"
-    assert baseline.exists(), f"no baseline saved for {name}"
-    SCENARIOS[name].load().run(save_json=True, results_dir=tmp_path, **BASELINE_OVERRIDES.get(name, {}))
-    new = json.loads((tmp_path / f"{name}.json").read_text())
-    changed = [p for p in differences(json.loads(baseline.read_text()), new) if (name, p) not in NAMED_CHANGES]
-    assert not changed, f"{name}: values differ from the saved baseline at {changed[:20]}"
+#: the round-off between two machines' runs of the same code: relative, and absolute in the
+#: value's own unit (rad, m, m/s, ...) for the round-off-level metrics (a cross-engine
+#: difference of 2.89e-14 rad read 2.91e-14 on another CPU)
+RTOL, ATOL = 1e-9, 1e-12
+
+
+def value_at(data, path: str):
+    """The value at a path of :func:`differences` (``/a/b[0]``)."""
+    for key, index in re.findall(r"/([^/\[]+)|\[(\d+)\]", path):
+        data = data[key] if key else data[int(index)]
+    return data
+
+
+def within_round_off(old, new) -> bool:
+    """Two numbers (not bools) within ``RTOL`` relative plus ``ATOL`` absolute of each other."""
+    numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (old, new))
+    if not numbers or not (math.isfinite(old) and math.isfinite(new)):
+        return False
+    return abs(old - new) <= RTOL * max(abs(old), abs(new)) + ATOL
+
+
+def test_within_round_off_tells_round_off_from_a_change():
+    assert within_round_off(8.625698515228628e-10, 8.625699451774539e-10)  # 9e-17 apart
+    assert within_round_off(242355.88372397423, 242355.88372398075)  # 3e-14 relative
+    assert not within_round_off(0.0373, 0.0374)  # a change of behaviour
+    assert not within_round_off(1.0, True) and not within_round_off(1.0, "1.0")
+    assert not within_round_off(math.nan, math.nan)
+
+
+_RUNS: dict[str, tuple[dict, dict, list[str]]] = {}
+
+
+def _run_against_baseline(name: str, tmp_path_factory) -> tuple[dict, dict, list[str]]:
+    """(baseline, new JSON, changed paths less the named ones) of one run per scenario."""
+    if name not in _RUNS:
+        baseline = BASELINE / f"{name}.json"
+        assert baseline.exists(), f"no baseline saved for {name}"
+        out = tmp_path_factory.mktemp(name)
+        SCENARIOS[name].load().run(save_json=True, results_dir=out, **BASELINE_OVERRIDES.get(name, {}))
+        old, new = json.loads(baseline.read_text()), json.loads((out / f"{name}.json").read_text())
+        _RUNS[name] = (old, new, [p for p in differences(old, new) if (name, p) not in NAMED_CHANGES])
+    return _RUNS[name]
+
+
+def _beyond_round_off(old, new, changed: list[str]) -> list[str]:
+    beyond = []
+    for p in changed:
+        try:
+            a, b = value_at(old, p), value_at(new, p)
+        except (KeyError, IndexError, TypeError):  # a key only one side has
+            beyond.append(p)
+            continue
+        if not within_round_off(a, b):
+            beyond.append(f"{p}: {a!r} -> {b!r}")
+    return beyond
+
+
+SCENARIOS_WITH_BASELINE = sorted(n for n in SCENARIOS if n not in WITHOUT_BASELINE)
+
+
+@pytest.mark.parametrize("name", SCENARIOS_WITH_BASELINE)
+def test_json_at_defaults_is_unchanged(name, tmp_path_factory):
+    old, new, changed = _run_against_baseline(name, tmp_path_factory)
+    beyond = _beyond_round_off(old, new, changed)
+    assert not beyond, f"{name}: values differ from the saved baseline beyond round-off at {beyond[:20]}"
+
+
+@pytest.mark.parametrize("name", SCENARIOS_WITH_BASELINE)
+def test_json_at_defaults_is_bit_for_bit(name, tmp_path_factory):
+    old, new, changed = _run_against_baseline(name, tmp_path_factory)
+    if not changed:
+        return
+    beyond = _beyond_round_off(old, new, changed)
+    assert not beyond, f"{name}: values differ from the saved baseline beyond round-off at {beyond[:20]}"
+    worst = max(abs(value_at(old, p) - value_at(new, p)) / max(abs(value_at(old, p)), abs(value_at(new, p)))
+                for p in changed)
+    pytest.skip(f"NOT CHECKED bit for bit on this machine: {len(changed)} numbers of {name} differ from the "
+                f"baseline by round-off only (within {RTOL:g} relative + {ATOL:g} absolute; largest relative "
+                f"difference {worst:.1e}, e.g. {changed[0]}); bit for bit is checked on the kind of CPU the "
+                "baseline was written on")
