@@ -7,7 +7,7 @@ import json
 import math
 import re
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 
 def format_value(v: Any) -> str:
@@ -184,11 +184,11 @@ def _basilisk_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], l
         c = cases.get(row[0]) if isinstance(cases, dict) else None
         if isinstance(c, dict) and all(k in c for k in keys):
             times = [float(c[k]) for k in keys]
-            ratios = [_ratio_cell(times[1] / times[0], c.get("speedup_bsm_trials")),
-                      _ratio_cell(times[3] / times[2], c.get("speedup_mujoco_trials"))]
+            ratios = [ratio_with_range(times[1] / times[0], c.get("speedup_bsm_trials")),
+                      ratio_with_range(times[3] / times[2], c.get("speedup_mujoco_trials"))]
             # columns after the seventh (Basilisk's NDOF build of a chain case, "-" otherwise)
             extra = ([significant(float(c["basilisk_ndof_s"])),
-                      _ratio_cell(float(c["basilisk_ndof_s"]) / times[0], c.get("speedup_ndof_trials"))]
+                      ratio_with_range(float(c["basilisk_ndof_s"]) / times[0], c.get("speedup_ndof_trials"))]
                      if "basilisk_ndof_s" in c else list(row[7:]))
             ranged = ranged or any(f"{k}_trials" in c for k in ("speedup_bsm", "speedup_mujoco"))
             out.append([row[0]] + [significant(v) for v in times] + ratios + extra)
@@ -202,13 +202,14 @@ def _basilisk_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], l
     return header, out, notes
 
 
-def _ratio_cell(ratio: float, trials: Any) -> str:
-    """A ratio of medians, followed by the range of its per-pass values ``(lo–hi)`` (kept on
-    one line, :data:`NUMBER_SPAN`) when the JSON has them (``speedup_*_trials`` of
-    ``dyncompare bench-basilisk``)."""
-    cell = significant(ratio)
-    if isinstance(trials, list) and len(trials) > 1 and all(isinstance(v, (int, float)) for v in trials):
-        return NUMBER_SPAN.format(f"{cell} ({significant(min(trials))}–{significant(max(trials))})")
+def ratio_with_range(ratio: float, passes: Any, fmt: Callable[[float], str] = significant) -> str:
+    """A ratio, followed by the range of its per-pass values ``(lo–hi)`` when there are two or
+    more (``speedup_*_trials`` of ``dyncompare bench-basilisk``, ``speedup_trials`` of the
+    Pareto side by side), the whole kept on one line (:data:`NUMBER_SPAN`); ``fmt`` formats
+    each number."""
+    cell = fmt(ratio)
+    if isinstance(passes, list) and len(passes) > 1 and all(isinstance(v, (int, float)) for v in passes):
+        return NUMBER_SPAN.format(f"{cell} ({fmt(min(passes))}–{fmt(max(passes))})")
     return cell
 
 

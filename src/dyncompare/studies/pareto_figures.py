@@ -497,16 +497,12 @@ def side_by_side_table(summary: dict[str, Any]) -> str:
 
 
 def _speedup_cell(e: dict[str, Any]) -> str:
-    """A side-by-side speedup, with the range of its passes when there are several (the
-    cell kept on one line)."""
-    from ..reporting import NUMBER_SPAN
+    """A side-by-side speedup, with the range of its passes when there are several."""
+    from ..reporting import ratio_with_range
 
     if e["speedup"] is None:
         return "-"
-    trials = e.get("speedup_trials") or []
-    if len(trials) < 2:
-        return f"{e['speedup']:.3g}"
-    return NUMBER_SPAN.format(f"{e['speedup']:.3g} ({min(trials):.3g}–{max(trials):.3g})")
+    return ratio_with_range(e["speedup"], e.get("speedup_trials"), lambda v: f"{v:.3g}")
 
 
 def _passes_text(s: dict[str, Any]) -> str:
