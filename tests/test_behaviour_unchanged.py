@@ -11,15 +11,17 @@ Two tests per scenario, from one run:
 - ``test_json_at_defaults_is_unchanged``: every number within the round-off that separates
   two machines (:func:`within_round_off`), every other value equal; this holds on any x86-64
   machine and fails on any change of behaviour beyond round-off;
-- ``test_json_at_defaults_is_bit_for_bit``: every number identical. The baseline was written
-  on one kind of CPU; another kind rounds some operations differently, and the metrics that
-  sit at the round-off floor amplify that (seen on
-  2026-12-17: an AMD EPYC without AVX-512, where numpy dispatches to its X86_V3 kernels, gave
+- ``test_json_at_defaults_is_bit_for_bit``: every number identical to one baseline set. The
+  baseline was written on one kind of CPU; another kind rounds some operations differently,
+  and the metrics that sit at the round-off floor amplify that (seen on 2026-12-17: an AMD
+  EPYC without AVX-512, where numpy dispatches to its X86_V3 kernels, gave
   scenarioCompareTorque's MuJoCo momentum error 8.625699451774539e-10 against the baseline's
-  8.625698515228628e-10, the same run at f33058f as at the current commit). Where the numbers
-  differ only within that round-off, the test is *skipped* with the count and the largest
-  difference, so the summary says the bit-for-bit comparison could not be made on this
-  machine; a larger difference fails.
+  8.625698515228628e-10, the same at f33058f as at the current commit). The same old code run
+  on that machine is ``tests/data/baseline_epyc_zen3/`` (its README), so both kinds are
+  checked bit for bit. On a machine that matches neither, where the numbers differ only
+  within the round-off, the test is *skipped* with the count and the largest difference, so
+  the summary says the bit-for-bit comparison could not be made there; a larger difference
+  fails.
 """
 
 from __future__ import annotations
@@ -34,6 +36,9 @@ import pytest
 from dyncompare.scenarios.registry import SCENARIOS
 
 BASELINE = Path(__file__).parent / "data" / "baseline"
+#: the same old code's JSON on other kinds of CPU, for the bit-for-bit test (a scenario
+#: absent from a set is the main baseline's there too)
+OTHER_CPU_BASELINES = (Path(__file__).parent / "data" / "baseline_epyc_zen3",)
 
 #: (scenario, JSON path) -> why it may differ from the baseline
 NAMED_CHANGES = {
@@ -135,6 +140,21 @@ def test_within_round_off_tells_round_off_from_a_change():
     assert not within_round_off(math.nan, math.nan)
 
 
+def test_other_cpu_baselines_differ_from_the_main_one_by_round_off_only():
+    """A second CPU's baseline set can only accept what round-off explains: each of its files
+    belongs to a baselined scenario and differs from the main baseline's within round-off."""
+    for other in OTHER_CPU_BASELINES:
+        files = sorted(other.glob("*.json"))
+        assert files, f"{other} holds no baseline"
+        for path in files:
+            main = BASELINE / path.name
+            assert main.exists(), f"{path.name} has no main baseline"
+            old, new = json.loads(main.read_text()), json.loads(path.read_text())
+            changed = differences(old, new)
+            assert changed, f"{path} repeats the main baseline"
+            assert not _beyond_round_off(old, new, changed), path
+
+
 _RUNS: dict[str, tuple[dict, dict, list[str]]] = {}
 
 
@@ -178,11 +198,16 @@ def test_json_at_defaults_is_bit_for_bit(name, tmp_path_factory):
     old, new, changed = _run_against_baseline(name, tmp_path_factory)
     if not changed:
         return
+    for other in OTHER_CPU_BASELINES:
+        path = other / f"{name}.json"
+        if path.exists() and not [p for p in differences(json.loads(path.read_text()), new)
+                                  if (name, p) not in NAMED_CHANGES]:
+            return  # bit for bit the old code's JSON on this kind of CPU
     beyond = _beyond_round_off(old, new, changed)
     assert not beyond, f"{name}: values differ from the saved baseline beyond round-off at {beyond[:20]}"
     worst = max(abs(value_at(old, p) - value_at(new, p)) / max(abs(value_at(old, p)), abs(value_at(new, p)))
                 for p in changed)
     pytest.skip(f"NOT CHECKED bit for bit on this machine: {len(changed)} numbers of {name} differ from the "
                 f"baseline by round-off only (within {RTOL:g} relative + {ATOL:g} absolute; largest relative "
-                f"difference {worst:.1e}, e.g. {changed[0]}); bit for bit is checked on the kind of CPU the "
-                "baseline was written on")
+                f"difference {worst:.1e}, e.g. {changed[0]}), and from no baseline set of another CPU; bit for "
+                "bit is checked on the kinds of CPU the baselines were written on")
