@@ -418,19 +418,19 @@ def runtime_rows(path: Path, titles: dict[str, str] | None = None) -> tuple[list
     :data:`ABSENT`; a first column naming a scenario is put in words (:func:`readable_case`,
     ``titles``: scenario -> title)."""
     header, rows = read_csv(path)
-    ranges = pass_ranges(path)
-    columns = {i: c for i, c in enumerate(header) if c in PASS_RATIOS}
-    ranged = []
-    for row in rows:
-        cells = [format_text_number(c) if c.strip() else ABSENT for c in row]
-        for i, column in columns.items():
-            extra = ranges.get(row[0], {}).get(column)
-            if extra and cells[i] != ABSENT:
-                cells[i] = f"{cells[i]} {extra}"
-        ranged.append([readable_case(row[0], titles or {}), *cells[1:]])
-    rows = [[readable_case(row[0], titles or {}), *row[1:]] for row in rows]
     if SPEEDUP not in header or "BSM [s]" not in header or "MuJoCo [s]" not in header:
-        return header, ranged
+        ranges = pass_ranges(path)
+        columns = {i: c for i, c in enumerate(header) if c in PASS_RATIOS}
+        out = []
+        for row in rows:
+            cells = [format_text_number(c) if c.strip() else ABSENT for c in row]
+            for i, column in columns.items():
+                extra = ranges.get(row[0], {}).get(column)
+                if extra and cells[i] != ABSENT:
+                    cells[i] = f"{cells[i]} {extra}"
+            out.append([readable_case(row[0], titles or {}), *cells[1:]])
+        return header, out
+    rows = [[readable_case(row[0], titles or {}), *row[1:]] for row in rows]
     i_bsm, i_mj, i_speed = header.index("BSM [s]"), header.index("MuJoCo [s]"), header.index(SPEEDUP)
     out = []
     for row in rows:
