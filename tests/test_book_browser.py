@@ -710,6 +710,21 @@ def test_basilisk_runtime_ratios_show_the_range_of_their_passes(book_ext, tmp_pa
     assert book_ext.runtime_rows(path)[1][0][5:] == ["40.0", "1.09"]
 
 
+def test_basilisk_runtime_ours_over_mujocos_stages_shows_its_passes(book_ext, tmp_path):
+    """The last column of a chain case (our MuJoCo engine over MuJoCo's stages alone) has the
+    range of its passes from the JSON, as the speedups do."""
+    path = tmp_path / "basilisk_runtime.csv"
+    path.write_text("Case,BSM (ours) [s],Basilisk spacecraft [s],MuJoCo (ours) [s],Basilisk MJScene [s],"
+                    "Speedup BSM (Basilisk/ours),Speedup MuJoCo (MJScene/ours),Basilisk NDOF [s],"
+                    "Speedup BSM (NDOF/ours),MuJoCo (ours)/MuJoCo stages alone\n"
+                    "scenarioCompareFlexPanels N=16,0.0093,0.2400,0.0247,0.0640,25.81,2.59,0.3300,35.48,1.003\n")
+    (tmp_path / "basilisk_runtime.json").write_text(json.dumps({"cases": {"scenarioCompareFlexPanels N=16": {
+        "mujoco_over_stages_trials": [0.902, 1.0031, 1.227]}}}))
+    header, rows = book_ext.runtime_rows(path)
+    assert header[-1] == "MuJoCo (ours)/MuJoCo stages alone"
+    assert rows[0][-1] == "1.00 (0.902–1.23)"
+
+
 def _results(tmp_path: Path, with_basilisk: bool) -> Path:
     (tmp_path / "scenarioCompareOrbit.json").write_text(json.dumps({
         "parameters": {"dt": 10.0}, "bsm_vs_kepler_max_m": 0.0304679, "cross_engine_position_max_m": 5.1875e-8}))

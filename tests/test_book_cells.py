@@ -140,6 +140,29 @@ def test_book_runtime_table_of_the_basilisk_benchmark_shows_the_range_of_the_pas
     assert reporting.BASILISK_RANGE_NOTE in table
 
 
+def test_book_runtime_table_of_a_chain_case_shows_ours_over_mujocos_stages(tmp_path):
+    """A FlexPanels row of bench-basilisk: the NDOF columns and, last, our MuJoCo engine over
+    MuJoCo's stages alone (the median of its passes, their range), explained under the table;
+    a row without chains keeps its "-" cells."""
+    from dyncompare.reference.basilisk_benchmark import HEADER  # noqa: PLC0415
+
+    csv_path = tmp_path / "basilisk_runtime.csv"
+    csv_path.write_text(",".join(HEADER) + "\n"
+                        "scenarioCompareFlexPanels N=16,0.0093,0.2400,0.0247,0.0640,25.81,2.59,0.3300,35.48,1.003\n"
+                        "scenarioCompareOrbit,0.0003,0.0120,0.0150,0.0163,40.00,1.09,-,-,-\n")
+    (tmp_path / "basilisk_runtime.json").write_text(json.dumps({"cases": {
+        "scenarioCompareFlexPanels N=16": {
+            "bsm_s": 0.0093, "basilisk_bsm_s": 0.24, "mujoco_s": 0.0247, "basilisk_mjscene_s": 0.064,
+            "basilisk_ndof_s": 0.33, "mujoco_over_stages": 1.0031, "mujoco_over_stages_trials": [0.902, 1.0031, 1.227]},
+        "scenarioCompareOrbit": {"bsm_s": 0.000312, "basilisk_bsm_s": 0.01204, "mujoco_s": 0.01498,
+                                 "basilisk_mjscene_s": 0.01631}}}))
+    table = reporting.runtime_table(csv_path, book=True)
+    flex = next(line for line in table.splitlines() if line.startswith("| scenarioCompareFlexPanels N=16"))
+    assert flex.endswith(f"| {reporting.NUMBER_SPAN.format('1.00 (0.902–1.23)')} |")
+    assert "| scenarioCompareOrbit | 0.000312 | 0.0120 | 0.0150 | 0.0163 | 38.6 | 1.09 | - | - | - |" in table
+    assert "MuJoCo's own C stages alone" in table  # the chain note explains the column
+
+
 def test_book_runtime_table_of_another_csv_rounds_its_numbers(tmp_path):
     csv_path = tmp_path / "scaling_runtime.csv"
     csv_path.write_text("Panels,BSM (ours) [us/step],MuJoCo (ours) [us/step]\n1,5.234,38.612\n32,122.987,212.345\n")

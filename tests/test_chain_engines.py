@@ -123,3 +123,41 @@ def test_chain_initial_state_from_the_case_equals_the_descriptions():
     assert np.array_equal(by_case.chain_initial(1)[0], theta[n:]) and by_case.chain_state0[1][0] == 0.01
     with pytest.raises(ValueError, match="chain_theta"):
         plain.replace(initial=InitialState(np.zeros(3), np.zeros(3), chain_theta=np.zeros(n)))
+
+
+@pytest.mark.parametrize("n", [1, 8])
+def test_mujoco_stages_alone_are_the_engines_derivative_on_a_case_without_loads(n):
+    """The timing instrument ``mujoco_stages`` (MuJoCo's C stages without the loads the engine
+    writes) propagates a free-floating chain case to the same states as the MuJoCo engine,
+    bit for bit: on such a case the loads are zeros, so timing it measures MuJoCo's share of
+    the engine's work at the engine's own states."""
+    from dyncompare.jit import JIT_ENABLED  # noqa: PLC0415
+
+    if not JIT_ENABLED:
+        pytest.skip("NOT CHECKED: the stages-alone kernel is compiled only (numba disabled)")
+    traj = run_case(flex_case(n, tf=0.5), ("mujoco", "mujoco_stages"), compiled=True)
+    ours, stages = traj["mujoco"], traj["mujoco_stages"]
+    assert ours.n_samples == stages.n_samples == 6
+    np.testing.assert_array_equal(stages.sigma_BN, ours.sigma_BN)
+    np.testing.assert_array_equal(stages.extras["chain_theta"], ours.extras["chain_theta"])
+    assert np.ptp(ours.extras["chain_theta"][:, 0]) > 1e-3  # the chains move
+
+
+@pytest.mark.input_validation
+def test_mujoco_stages_alone_refuse_a_case_with_loads():
+    """Gravity or a nonzero input would make the stages-alone derivative another dynamics:
+    refused before any propagation, naming the engine and the load."""
+    from dataclasses import replace  # noqa: PLC0415
+
+    from dyncompare.case import Inputs, as_gravity  # noqa: PLC0415
+    from dyncompare.runner import build_engine  # noqa: PLC0415
+
+    case = flex_case(2)
+    build_engine(case, "mujoco_stages")  # accepted without loads
+    with pytest.raises(ValueError, match=r"engine = 'mujoco_stages'.*gravity"):
+        build_engine(replace(case, gravity=as_gravity(3.986004418e14),
+                             initial=replace(case.initial, r_CN_N=np.array([7e6, 0.0, 0.0]),
+                                             v_CN_N=np.array([0.0, 7.5e3, 0.0]))), "mujoco_stages")
+    torque = Inputs.build(0, 0, torque_B=(0.0, 0.0, 1e-3))
+    with pytest.raises(ValueError, match=r"engine = 'mujoco_stages'.*nonzero inputs"):
+        build_engine(replace(case, inputs=torque), "mujoco_stages")

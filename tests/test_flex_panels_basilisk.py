@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import statistics
 
 import numpy as np
 import pytest
@@ -134,7 +135,8 @@ def test_validation_runs_the_three_builds_on_a_capped_window():
 
 def test_benchmark_times_the_three_builds(monkeypatch, tmp_path):
     """bench-basilisk on a FlexPanels case: its timing_steps steps, the nHinged build in the
-    spacecraft column, the NDOF build in the last two; "-" there for a case without chains."""
+    spacecraft column, the NDOF build in the next two, our MuJoCo engine over MuJoCo's stages
+    alone in the last; "-" there for a case without chains."""
     names = [n for n, _ in BB.timed_cases()]
     assert [n for n in names if n.startswith("scenarioCompareFlexPanels")] == [
         f"scenarioCompareFlexPanels N={n}" for n in fx.DEFAULT_N]
@@ -150,8 +152,17 @@ def test_benchmark_times_the_three_builds(monkeypatch, tmp_path):
     lines = (tmp_path / "basilisk_runtime.csv").read_text().splitlines()
     assert lines[0].split(",") == BB.HEADER
     flex, hub = (ln.split(",") for ln in lines[1:])
-    assert flex[0] == "flex" and float(flex[7]) > 0 and float(flex[8]) > 0
-    assert hub[7:] == ["-", "-"]
+    assert flex[0] == "flex" and float(flex[7]) > 0 and float(flex[8]) > 0 and float(flex[9]) > 0
+    assert hub[7:] == ["-", "-", "-"]
+    # our MuJoCo engine over MuJoCo's stages alone: the median of the passes' ratios, near 1
+    # (the same derivative, plus the loads it writes: zeros here)
+    entry = out["cases"]["flex"]
+    passes = entry["mujoco_over_stages_trials"]
+    assert len(passes) == BB.STAGES_TRIALS and entry["mujoco_over_stages"] == pytest.approx(statistics.median(passes))
+    assert float(flex[9]) == pytest.approx(entry["mujoco_over_stages"], abs=6e-4)
+    assert 0.8 < entry["mujoco_over_stages"] < 1.25  # 31 short alternating passes of a shared machine
+    assert entry["mujoco_stages_s"] > 0 and entry["stages_min_trial_s"] == BB.STAGES_MIN_TRIAL_S
+    assert "mujoco_over_stages" not in out["cases"]["hub"]
     data = json.loads((tmp_path / "basilisk_runtime.json").read_text())
     assert data["cases"]["flex"]["basilisk_bsm_effector"] == "nHingedRigidBodyStateEffector"
     assert out["cases"]["flex"]["basilisk_ndof_s"] > 0 and "basilisk_ndof_s" not in out["cases"]["hub"]
@@ -165,6 +176,7 @@ def test_benchmark_times_the_three_builds(monkeypatch, tmp_path):
     for ratio, (theirs, ours) in BB.RATIOS.items():
         assert flex_entry[f"{ratio}_trials"] == [flex_entry["trials_s"][theirs][0] / flex_entry["trials_s"][ours][0]]
     assert "speedup_ndof_trials" not in data["cases"]["hub"] and "speedup_mujoco_trials" in data["cases"]["hub"]
+
 
 
 def test_timing_puts_basilisks_three_builds_beside_ours(tmp_path):

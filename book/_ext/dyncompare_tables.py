@@ -80,7 +80,11 @@ EXTRA_RUNTIME_CSVS = {
         "basilisk_runtime.json records the repeats and every trial). Each ratio is "
         "Basilisk's time over ours: above 1, our engine is faster; in brackets, where recorded, its lowest and "
         "highest value within one pass of the trials (a pass runs every engine of the case once), how far a single "
-        "reading moves on this machine.",
+        "reading moves on this machine. For the hinged chains, Basilisk NDOF is the spacecraft with "
+        "spinningBodyNDOFStateEffector chains, and the last column is our MuJoCo engine's time over that of "
+        "MuJoCo's own stages alone at the same states (measured apart, in short alternating trials): at 1 our "
+        "engine adds nothing to MuJoCo's stages, and its speedup over MJScene is the largest any engine that "
+        "evaluates them can have.",
     ),
     "scaling_runtime.csv": (
         "Cost per RK4 step against the number of panels",
@@ -388,7 +392,8 @@ def readable_case(case: str, titles: dict[str, str]) -> str:
 #: a ratio column of ``basilisk_runtime.csv`` -> the key of its per-pass values in the JSON beside it
 PASS_RATIOS = {"Speedup BSM (Basilisk/ours)": "speedup_bsm_trials",
                "Speedup MuJoCo (MJScene/ours)": "speedup_mujoco_trials",
-               "Speedup BSM (NDOF/ours)": "speedup_ndof_trials"}
+               "Speedup BSM (NDOF/ours)": "speedup_ndof_trials",
+               "MuJoCo (ours)/MuJoCo stages alone": "mujoco_over_stages_trials"}
 
 
 def pass_ranges(path: Path) -> dict[str, dict[str, str]]:

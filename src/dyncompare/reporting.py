@@ -108,7 +108,11 @@ BASILISK_RANGE_NOTE = (
 BASILISK_CHAIN_NOTE = (
     "For the hinged chains (scenarioCompareFlexPanels) Basilisk's spacecraft carries each chain as an "
     "nHingedRigidBodyStateEffector; *Basilisk NDOF* is the same spacecraft with spinningBodyNDOFStateEffector "
-    "chains, its ratio over our BSM's time beside it."
+    "chains, its ratio over our BSM's time beside it. The last column is our MuJoCo engine's time over that of "
+    "MuJoCo's own C stages alone at the same states (the stages our engine calls, without the loads it writes; "
+    "the same derivative on these free-floating cases), the median of short alternating trials measured after "
+    "the others: at 1 our engine adds nothing to MuJoCo's stages, and its speedup over MJScene is the largest "
+    "that any engine evaluating those stages can have."
 )
 CSV_PRECISION_NOTE = (
     "Times as the CSV rounds them (four decimals of a second; fewer than three significant figures below "
@@ -189,7 +193,11 @@ def _basilisk_rows(header, rows, sidecar) -> tuple[list[str], list[list[str]], l
             # columns after the seventh (Basilisk's NDOF build of a chain case, "-" otherwise)
             extra = ([significant(float(c["basilisk_ndof_s"])),
                       ratio_with_range(float(c["basilisk_ndof_s"]) / times[0], c.get("speedup_ndof_trials"))]
-                     if "basilisk_ndof_s" in c else list(row[7:]))
+                     if "basilisk_ndof_s" in c else list(row[7:9]))
+            if "mujoco_over_stages" in c:  # ours over MuJoCo's stages alone
+                extra.append(ratio_with_range(float(c["mujoco_over_stages"]), c.get("mujoco_over_stages_trials")))
+            else:
+                extra += list(row[9:])
             ranged = ranged or any(f"{k}_trials" in c for k in ("speedup_bsm", "speedup_mujoco"))
             out.append([row[0]] + [significant(v) for v in times] + ratios + extra)
         else:  # the CSV's own digits

@@ -37,6 +37,12 @@ def _mujoco(case: Case) -> Engine:
     return MujocoPointMassEngine(case) if case.translational_only else MujocoMultibodyEngine(case)
 
 
+def _mujoco_stages(case: Case) -> Engine:
+    from .engines.mujoco.engine import MujocoStagesEngine  # noqa: PLC0415
+
+    return MujocoStagesEngine(case)
+
+
 def _basilisk(kind: str) -> Callable[[Case], Engine]:
     def build(case: Case) -> Engine:
         from .reference import basilisk_engines  # noqa: PLC0415  (optional extra)
@@ -50,6 +56,7 @@ def _basilisk(kind: str) -> Callable[[Case], Engine]:
 BUILDERS: dict[str, Callable[[Case], Engine]] = {
     "bsm": _bsm,
     "mujoco": _mujoco,
+    "mujoco_stages": _mujoco_stages,
     "basilisk_bsm": _basilisk("basilisk_bsm"),
     "basilisk_mjscene": _basilisk("basilisk_mjscene"),
     "basilisk_nhinged": _basilisk("basilisk_nhinged"),

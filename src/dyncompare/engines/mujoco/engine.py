@@ -463,3 +463,50 @@ class MujocoMultibodyEngine(_MujocoEngine):
                     **({"chain_theta": qpos[:, self._chain_q].copy(), "chain_theta_dot": qvel[:, self._chain_v].copy()}
                        if self.sc.chains else {})},
         )
+
+
+def _loads(layout: _k.KernelLayout) -> list[str]:
+    """What :func:`.kernels.compiled_rhs` would write beyond MuJoCo's stages for ``layout``."""
+    found = []
+    if layout.mu != 0.0:
+        found.append(f"gravity (mu = {layout.mu:g} m^3/s^2)")
+    if np.any(layout.in_v != 0.0):
+        found.append("nonzero inputs (wheel or hinge torques, force or torque)")
+    if layout.flags[_k.F_COM_RELATIVE] != 0.0:
+        found.append("the com_relative frame")
+    return found
+
+
+class MujocoStagesEngine(MujocoMultibodyEngine):
+    """MuJoCo's own stages alone, on the multibody engine's model and states: a timing
+    instrument for the floor of any engine that evaluates MuJoCo's stages.
+
+    Its compiled derivative is :func:`.kernels.compiled_stages_rhs`, the multibody engine's
+    without the loads. It accepts only a case whose loads are all zero (free floating, no
+    inputs, the inertial frame), where that is the engine's own derivative bit for bit
+    (a test asserts it), so timing it beside the engine says how much of the engine's cost
+    is MuJoCo's C stages and how much is ours. Without numba it returns the reference
+    kernels (the same derivative; its times then mean nothing).
+
+    Raises
+    ------
+    ValueError
+        For a case with any load (``engine = 'mujoco_stages'`` and what it has).
+    """
+
+    name = "mujoco_stages"
+
+    def __init__(self, case: Case):
+        super().__init__(case)
+        found = _loads(self.layout)
+        if found:
+            raise ValueError("engine = 'mujoco_stages' is invalid for this case: it times MuJoCo's stages alone and "
+                             "needs a case without loads, this one has " + ", ".join(found))
+
+    def kernels(self, compiled: bool):
+        """``(compiled_stages_rhs, post_step, args)`` on the compiled path, else the reference
+        kernels (:meth:`MujocoMultibodyEngine.kernels`)."""
+        rhs, post_step, args = super().kernels(compiled)
+        if rhs is _k.compiled_rhs:
+            return _k.compiled_stages_rhs, post_step, args
+        return rhs, post_step, args

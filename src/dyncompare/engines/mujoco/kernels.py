@@ -31,7 +31,9 @@ derivative reads are computed by the same functions from the same inputs, so the
 accelerations are bit-identical to the full stages' (a test compares them), at about half
 the cost on the small models of the series (1.35 against 2.46 us per evaluation for one
 flexible panel). :func:`check_smooth_only` refuses a model that has any of the skipped
-parts.
+parts. :func:`compiled_stages_rhs` is steps 1, 2, 4 and 5 alone (no loads): a timing
+instrument for what MuJoCo's own stages cost at the engine's states
+(:class:`~.engine.MujocoStagesEngine`).
 
 The state is ``y = [qpos (nq), qvel (nv)]`` (``+ [r_O (3), v_O (3)]`` in the ``com_relative``
 frame). The kernels see the model through index
@@ -274,35 +276,81 @@ def workspace(model: mujoco.MjModel, layout: KernelLayout, compiled: bool) -> Wo
 # compiled path
 
 
-@jit(nrt=False)
-def compiled_rhs(t, y, args, ydot):
-    """``dy/dt`` at ``(t, y)`` through MuJoCo's C API (see the module docstring)."""
-    qpos, qvel, qacc, xipos, xmat, xfrc, ctrl = (args.qpos, args.qvel, args.qacc_smooth, args.xipos, args.xmat, args.xfrc,
-                                                 args.ctrl)
-    body_mass, mu, ctrl_value, torque_body, inp = args.body_mass, args.mu, args.ctrl_value, args.torque_body, args.inp
-    quat_qpos, quat_dof, lin_qpos, lin_dof = args.quat_qpos, args.quat_dof, args.lin_qpos, args.lin_dof
-    xpos, qfrc_applied, hub_body, wheel_act, hinge_dof = args.xpos, args.qfrc_applied, args.hub_body, args.wheel_act, args.hinge_dof
-    flags = args.flags
-    m_addr, d_addr = args.m_addr, args.d_addr
-    m = capi.as_voidptr(m_addr)
-    d = capi.as_voidptr(d_addr)
+@jit(inline="always")
+def _state_in(y, qpos, qvel, quat_qpos):
+    """Step 1: ``qpos``, ``qvel`` from ``y``, each free-joint quaternion divided by its norm."""
     nq = qpos.shape[0]
-    nv = qvel.shape[0]
     for i in range(nq):
         qpos[i] = y[i]
-    for i in range(nv):
+    for i in range(qvel.shape[0]):
         qvel[i] = y[nq + i]
     for k in range(quat_qpos.shape[0]):
         a = quat_qpos[k]
         n = math.sqrt(y[a] * y[a] + y[a + 1] * y[a + 1] + y[a + 2] * y[a + 2] + y[a + 3] * y[a + 3])
         for j in range(4):
             qpos[a + j] = y[a + j] / n
+
+
+@jit(inline="always")
+def _position_stages(m_addr, d_addr, has_actuators):
+    """Step 2: MuJoCo's position stages."""
+    m = capi.as_voidptr(m_addr)
+    d = capi.as_voidptr(d_addr)
     capi.mj_kinematics(m, d)
     capi.mj_comPos(m, d)
     capi.mj_makeM(m, d)
     capi.mj_factorM(m, d)
-    if ctrl.shape[0] > 0:
+    if has_actuators:
         capi.mj_transmission(m, d)
+
+
+@jit(inline="always")
+def _velocity_stages(m_addr, d_addr, qfrc_bias, has_actuators):
+    """Step 4: MuJoCo's velocity stages and ``qacc_smooth`` (no actuators: ``qfrc_actuator``
+    stays zero, ``mj_fwdActuation`` would only zero it)."""
+    m = capi.as_voidptr(m_addr)
+    d = capi.as_voidptr(d_addr)
+    capi.mj_comVel(m, d)
+    capi.mj_passive(m, d)
+    capi.mj_rne(m, d, 0, capi.as_voidptr(qfrc_bias.ctypes.data))
+    if has_actuators:
+        capi.mj_fwdActuation(m, d)
+    capi.mj_fwdAcceleration(m, d)
+
+
+@jit(inline="always")
+def _derivative_out(y, qpos, qacc, quat_qpos, quat_dof, lin_qpos, lin_dof, ydot):
+    """Step 5: ``qpos' = qvel`` (Euclidean entries), ``q' = q (x) (0, omega_B) / 2`` per
+    quaternion (at the unit quaternion in ``qpos``), ``qvel' = qacc_smooth``."""
+    nq = qpos.shape[0]
+    for k in range(lin_qpos.shape[0]):
+        ydot[lin_qpos[k]] = y[nq + lin_dof[k]]
+    for k in range(quat_qpos.shape[0]):
+        a = quat_qpos[k]
+        b = nq + quat_dof[k]
+        qw, qx, qy, qz = qpos[a], qpos[a + 1], qpos[a + 2], qpos[a + 3]
+        wx, wy, wz = y[b], y[b + 1], y[b + 2]
+        ydot[a] = -0.5 * (qx * wx + qy * wy + qz * wz)
+        ydot[a + 1] = 0.5 * (qw * wx + qy * wz - qz * wy)
+        ydot[a + 2] = 0.5 * (qw * wy - qx * wz + qz * wx)
+        ydot[a + 3] = 0.5 * (qw * wz + qx * wy - qy * wx)
+    for i in range(qacc.shape[0]):
+        ydot[nq + i] = qacc[i]
+
+
+@jit(nrt=False)
+def compiled_rhs(t, y, args, ydot):
+    """``dy/dt`` at ``(t, y)`` through MuJoCo's C API (see the module docstring)."""
+    qpos, qvel, qacc, xipos, xmat, xfrc, ctrl = (args.qpos, args.qvel, args.qacc_smooth, args.xipos, args.xmat, args.xfrc,
+                                                 args.ctrl)
+    body_mass, mu, ctrl_value, torque_body, inp = args.body_mass, args.mu, args.ctrl_value, args.torque_body, args.inp
+    xpos, qfrc_applied, hub_body, wheel_act, hinge_dof = args.xpos, args.qfrc_applied, args.hub_body, args.wheel_act, args.hinge_dof
+    flags = args.flags
+    nq = qpos.shape[0]
+    nv = qvel.shape[0]
+    has_actuators = ctrl.shape[0] > 0
+    _state_in(y, qpos, qvel, args.quat_qpos)
+    _position_stages(args.m_addr, args.d_addr, has_actuators)
     for i in range(xfrc.shape[0]):
         for j in range(6):
             xfrc[i, j] = 0.0
@@ -336,25 +384,26 @@ def compiled_rhs(t, y, args, ydot):
         _com_frame(y, nq + nv, body_mass, xfrc, ydot)
     for i in range(ctrl.shape[0]):
         ctrl[i] = ctrl_value[i]
-    capi.mj_comVel(m, d)
-    capi.mj_passive(m, d)
-    capi.mj_rne(m, d, 0, capi.as_voidptr(args.qfrc_bias.ctypes.data))
-    if ctrl.shape[0] > 0:  # no actuators: qfrc_actuator stays zero
-        capi.mj_fwdActuation(m, d)
-    capi.mj_fwdAcceleration(m, d)
-    for k in range(lin_qpos.shape[0]):
-        ydot[lin_qpos[k]] = y[nq + lin_dof[k]]
-    for k in range(quat_qpos.shape[0]):
-        a = quat_qpos[k]
-        b = nq + quat_dof[k]
-        qw, qx, qy, qz = qpos[a], qpos[a + 1], qpos[a + 2], qpos[a + 3]
-        wx, wy, wz = y[b], y[b + 1], y[b + 2]
-        ydot[a] = -0.5 * (qx * wx + qy * wy + qz * wz)
-        ydot[a + 1] = 0.5 * (qw * wx + qy * wz - qz * wy)
-        ydot[a + 2] = 0.5 * (qw * wy - qx * wz + qz * wx)
-        ydot[a + 3] = 0.5 * (qw * wz + qx * wy - qy * wx)
-    for i in range(nv):
-        ydot[nq + i] = qacc[i]
+    _velocity_stages(args.m_addr, args.d_addr, args.qfrc_bias, has_actuators)
+    _derivative_out(y, qpos, qacc, args.quat_qpos, args.quat_dof, args.lin_qpos, args.lin_dof, ydot)
+
+
+@jit(nrt=False)
+def compiled_stages_rhs(t, y, args, ydot):
+    """MuJoCo's stages alone: :func:`compiled_rhs` without its loads (steps 1, 2, 4 and 5 of
+    the module docstring; no gravity, torque, force, hinge torque or control is written).
+
+    A timing instrument, not a dynamics of its own: on a case with no loads (free floating,
+    every input zero, the inertial frame; :class:`~.engine.MujocoStagesEngine` refuses
+    any other) the loads :func:`compiled_rhs` writes are zeros and this is the same
+    derivative, bit for bit, so a propagation with it times what MuJoCo's own C stages
+    cost at the engine's states: the floor of any engine that evaluates them.
+    """
+    has_actuators = args.ctrl.shape[0] > 0
+    _state_in(y, args.qpos, args.qvel, args.quat_qpos)
+    _position_stages(args.m_addr, args.d_addr, has_actuators)
+    _velocity_stages(args.m_addr, args.d_addr, args.qfrc_bias, has_actuators)
+    _derivative_out(y, args.qpos, args.qacc_smooth, args.quat_qpos, args.quat_dof, args.lin_qpos, args.lin_dof, ydot)
 
 
 @jit(inline="always")
