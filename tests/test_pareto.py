@@ -331,6 +331,22 @@ def test_reduced_sweep_side_by_side_with_basilisk(reduced):
         assert s["n_meeting_target_every_pass"] == sum(min(t) >= s["target"] for t in passes)
         assert s["n_meeting_target_no_pass"] == sum(max(t) < s["target"] for t in passes)
         assert s["n_meeting_target_every_pass"] <= s["n_meeting_target"] <= s["n_timed"] - s["n_meeting_target_no_pass"]
+        # per scheme: the cost of one derivative evaluation on each side, from our counts over the horizon
+        rows = [e for e in b["rows"] if e["engine"] == engine]
+        assert set(s["per_scheme"]) == {e["scheme"] for e in rows}
+        for scheme, agg in s["per_scheme"].items():
+            mine = [e for e in rows if e["scheme"] == scheme]
+            assert agg["n_timed"] == len(mine)
+            assert agg["speedup_median"] == pytest.approx(statistics.median(e["speedup"] for e in mine))
+            assert agg["ours_us_per_evaluation_median"] > 0 and agg["basilisk_us_per_evaluation_median"] > 0
+    for e in b["rows"]:
+        config = pareto.Config(e["scheme"], e["dt_s"], e["tol"])
+        if not config.adaptive:  # a fixed scheme: stages x steps over the horizon
+            steps = round(result.params["basilisk_tf"] / e["dt_s"])
+            assert (e["trial_steps"], e["rhs_evaluations"]) == (steps, pareto.tableau_of(e["scheme"]).stages * steps)
+        else:
+            assert e["rhs_evaluations"] == pareto.tableau_of(e["scheme"]).stages * e["trial_steps"] > 0
+        assert e["ours_us_per_evaluation"] == pytest.approx(e["ours_wall_measured_s"] / e["rhs_evaluations"] * 1e6)
 
 
 def test_side_by_side_table_shows_the_range_of_the_passes():
@@ -354,6 +370,9 @@ def test_side_by_side_table_shows_the_range_of_the_passes():
     assert {e["key"]: e["speedup_trials"] for e in b["rows"]} == {res["key"]: [2.0, 3.0, 4.0], one["key"]: [2.0]}
     s = b["per_engine"]["mujoco"]
     assert (s["n_meeting_target"], s["n_meeting_target_every_pass"], s["n_meeting_target_no_pass"]) == (1, 0, 1)
+    # no evaluation counts in these results: the per-scheme costs say so (None), the speedups remain
+    assert s["per_scheme"] == {"rk4": {"n_timed": 2, "speedup_median": 2.5, "basilisk_us_per_evaluation_median": None,
+                                       "ours_us_per_evaluation_median": None}}
     text = side_by_side_table({"basilisk_side_by_side": b})
     assert "| " + NUMBER_SPAN.format("3 (2–4)") + " | " + NUMBER_SPAN.format("2.5") + " | yes |" in text
     assert "| " + NUMBER_SPAN.format("2") + " | " + NUMBER_SPAN.format("2.5") + " | no |" in text

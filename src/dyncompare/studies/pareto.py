@@ -622,11 +622,14 @@ def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
         The spec plus ``status``, ``message``, ``pid``, ``worker``, ``build_s``,
         ``task_wall_s``, and for Basilisk's side ``wall_s`` (median of the trial means),
         ``wall_trials_s``, ``repeats`` (runs per trial), ``sigma_BN``, ``trials_identical``, and
-        the same for ours prefixed ``ours_``.
+        the same for ours prefixed ``ours_``; ``rhs_evaluations`` and ``trial_steps`` of our run
+        over the horizon (Basilisk's take the same steps: the validation asserts the same
+        accepted-step sequence, and its adaptive integrators expose no counts).
     """
     start = time.perf_counter()
     out: dict[str, Any] = {k: v for k, v in spec.items() if k != "params"}
-    out.update(pid=os.getpid(), worker=tasks.worker_id(), status="ok", message=None, build_s=0.0)
+    out.update(pid=os.getpid(), worker=tasks.worker_id(), status="ok", message=None, build_s=0.0,
+               rhs_evaluations=None, trial_steps=None)
     for prefix in SIDE_PREFIX.values():
         out.update({f"{prefix}wall_s": None, f"{prefix}wall_trials_s": [], f"{prefix}repeats": [],
                     f"{prefix}sigma_BN": None, f"{prefix}trials_identical": None})
@@ -637,6 +640,7 @@ def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
     out["build_s"] = time.perf_counter() - start
     means: dict[str, list[float]] = {side: [] for side in SIDES}
     finals: dict[str, list[np.ndarray]] = {side: [] for side in SIDES}
+    counted = None
     side = SIDES[0]
     try:
         for side in SIDES:
@@ -649,6 +653,8 @@ def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
                 means[side].append(mean)
                 out[SIDE_PREFIX[side] + "repeats"].append(len(runs))
                 finals[side] += [np.asarray(tr.final.sigma_BN[0]) for tr in runs]
+                if side == "ours" and counted is None:
+                    counted = runs[0]
     except Exception as exc:  # noqa: BLE001 - every raised error of a propagation is a divergence
         out.update(status="diverged", message=f"{side}: {type(exc).__name__}: {exc}",
                    task_wall_s=time.perf_counter() - start)
@@ -661,6 +667,11 @@ def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
         out.update({f"{prefix}wall_s": statistics.median(means[side]), f"{prefix}wall_trials_s": means[side],
                     f"{prefix}sigma_BN": [float(v) for v in sigma],
                     f"{prefix}trials_identical": all(np.array_equal(f, sigma) for f in finals[side])})
+    if counted is not None:
+        counts = counted.extras.get("step_counts")
+        n = planned["ours"].n_steps
+        out["rhs_evaluations"] = counts.rhs_evaluations if counts else tableau_of(spec["scheme"]).stages * n
+        out["trial_steps"] = counts.accepted + counts.rejected if counts else n
     out["task_wall_s"] = time.perf_counter() - start
     return out
 
@@ -1017,7 +1028,12 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
                  "speedup_trials": (paired_ratios(res["wall_trials_s"], res["ours_wall_trials_s"])
                                     if timed and len(res["wall_trials_s"]) == len(res["ours_wall_trials_s"]) else None),
                  "target": SPEEDUP_TARGETS[res["ours"]], "meets_target": None,
+                 "rhs_evaluations": res.get("rhs_evaluations"), "trial_steps": res.get("trial_steps"),
+                 "basilisk_us_per_evaluation": None, "ours_us_per_evaluation": None,
                  "final_attitude_difference_rad": None}
+        if timed and entry["rhs_evaluations"]:
+            entry["basilisk_us_per_evaluation"] = res["wall_s"] / entry["rhs_evaluations"] * 1e6
+            entry["ours_us_per_evaluation"] = res["ours_wall_s"] / entry["rhs_evaluations"] * 1e6
         if timed:
             entry["meets_target"] = entry["speedup"] >= entry["target"]
             if ours is not None:
@@ -1039,9 +1055,30 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
             "n_meeting_target_every_pass": sum(min(t) >= SPEEDUP_TARGETS[engine] for t in passes),
             "n_meeting_target_no_pass": sum(max(t) < SPEEDUP_TARGETS[engine] for t in passes),
             "ours_wall_sum_s": float(sum(w[0] for w in walls)), "basilisk_wall_sum_s": float(sum(w[1] for w in walls)),
-            "not_timed": [e["key"] for e in block["rows"] if e["engine"] == engine and e["speedup"] is None]}
+            "not_timed": [e["key"] for e in block["rows"] if e["engine"] == engine and e["speedup"] is None],
+            "per_scheme": per_scheme([e for e in block["rows"] if e["engine"] == engine])}
     block["execution"] = {k: info[k] for k in ("mode", "workers", "startup_s", "wall_s", "teardown_s") if k in info}
     return block
+
+
+def per_scheme(entries: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Scheme -> over its timed side-by-side configurations (``entries`` of one engine): their
+    count, the median speedup, and the median cost per derivative evaluation of each side
+    [us] (wall time over the horizon / our evaluations over it), in :data:`SCHEMES` order.
+    Where a scheme's ratio differs from another's, these say whose cost per evaluation moved."""
+    out: dict[str, dict[str, Any]] = {}
+    for scheme in SCHEMES:
+        timed = [e for e in entries if e["scheme"] == scheme and e["speedup"] is not None]
+        if not timed:
+            continue
+        costs = [e for e in timed if e["basilisk_us_per_evaluation"] is not None]
+        out[scheme] = {
+            "n_timed": len(timed), "speedup_median": statistics.median(e["speedup"] for e in timed),
+            "basilisk_us_per_evaluation_median": (statistics.median(e["basilisk_us_per_evaluation"] for e in costs)
+                                                  if costs else None),
+            "ours_us_per_evaluation_median": (statistics.median(e["ours_us_per_evaluation"] for e in costs)
+                                              if costs else None)}
+    return out
 
 
 # ----------------------------------------------------------------------------- checks

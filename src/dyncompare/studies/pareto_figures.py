@@ -496,6 +496,29 @@ def side_by_side_table(summary: dict[str, Any]) -> str:
     return table + "\n\n" + "\n".join(lines)
 
 
+def per_scheme_table(summary: dict[str, Any]) -> str:
+    """Per engine and scheme of the side by side: the configurations timed, the median speedup,
+    and the median cost of one derivative evaluation on each side (its wall time over the
+    horizon divided by our count of evaluations over it: both sides take the same steps);
+    a sentence instead when Basilisk was not timed or no evaluation was counted."""
+    from ..reporting import markdown_table
+
+    b = summary.get("basilisk_side_by_side")
+    if not b or not b["included"]:
+        return f"Basilisk's engines were not timed: {b['reason'] if b else 'no side-by-side block'}."
+    rows = []
+    for engine, s in b["per_engine"].items():
+        for scheme, agg in s.get("per_scheme", {}).items():
+            theirs, ours = agg["basilisk_us_per_evaluation_median"], agg["ours_us_per_evaluation_median"]
+            rows.append([ENGINE_SHORT[engine], BASILISK_SHORT[s["basilisk_engine"]], scheme, str(agg["n_timed"]),
+                         f"{agg['speedup_median']:.3g}", "-" if theirs is None else f"{theirs:.3g}",
+                         "-" if ours is None else f"{ours:.3g}"])
+    if not rows:
+        return "No configuration was timed on both sides."
+    return markdown_table(["engine", "Basilisk's engine", "scheme", "configurations", "median speedup",
+                           "Basilisk [us per evaluation]", "ours [us per evaluation]"], rows)
+
+
 def _speedup_cell(e: dict[str, Any]) -> str:
     """A side-by-side speedup, with the range of its passes when there are several."""
     from ..reporting import ratio_with_range
