@@ -693,16 +693,26 @@ def test_runtime_cases_named_by_scenario_read_as_words(book_ext, tmp_path):
     assert rows == [["Two-body orbit", "0.00110", "0.0120"], ["Multibody spacecraft in orbit, compact", "0.0503", "1.01"]]
 
 
+#: the first seven columns of basilisk_runtime.csv (the cases without chains)
+BENCH_COLUMNS = ("Case,BSM (ours) [s],Basilisk spacecraft [s],MuJoCo (ours) [s],Basilisk MJScene [s],"
+                 "Speedup BSM (Basilisk/ours),Speedup MuJoCo (MJScene/ours)")
+
+
+def _bench_files(tmp_path: Path, columns: str, lines: list[str], cases: dict) -> Path:
+    """basilisk_runtime.csv with ``columns`` and ``lines``, and the JSON beside it with ``cases``."""
+    path = tmp_path / "basilisk_runtime.csv"
+    path.write_text("\n".join([columns, *lines]) + "\n")
+    (tmp_path / "basilisk_runtime.json").write_text(json.dumps({"cases": cases}))
+    return path
+
+
 def test_basilisk_runtime_ratios_show_the_range_of_their_passes(book_ext, tmp_path):
     """With each pass's ratio in basilisk_runtime.json, a ratio cell reads the CSV's ratio and
     then the lowest and highest pass; a ratio with one pass, or a case the JSON lacks, stays alone."""
-    path = tmp_path / "basilisk_runtime.csv"
-    path.write_text("Case,BSM (ours) [s],Basilisk spacecraft [s],MuJoCo (ours) [s],Basilisk MJScene [s],"
-                    "Speedup BSM (Basilisk/ours),Speedup MuJoCo (MJScene/ours)\n"
-                    "scenarioCompareOrbit,0.0003,0.0120,0.0150,0.0163,40.00,1.09\n"
-                    "scenarioCompareTorque orbiting,0.0086,0.1475,0.0359,0.1502,17.07,4.18\n")
-    (tmp_path / "basilisk_runtime.json").write_text(json.dumps({"cases": {"scenarioCompareOrbit": {
-        "speedup_bsm_trials": [36.01, 41.27, 38.6], "speedup_mujoco_trials": [1.09]}}}))
+    path = _bench_files(tmp_path, BENCH_COLUMNS, ["scenarioCompareOrbit,0.0003,0.0120,0.0150,0.0163,40.00,1.09",
+                                                  "scenarioCompareTorque orbiting,0.0086,0.1475,0.0359,0.1502,17.07,4.18"],
+                        {"scenarioCompareOrbit": {"speedup_bsm_trials": [36.01, 41.27, 38.6],
+                                                  "speedup_mujoco_trials": [1.09]}})
     header, rows = book_ext.runtime_rows(path)
     assert rows[0][5:] == ["40.0 (36.0–41.3)", "1.09"]
     assert rows[1][5:] == ["17.1", "4.18"]
@@ -713,13 +723,10 @@ def test_basilisk_runtime_ratios_show_the_range_of_their_passes(book_ext, tmp_pa
 def test_basilisk_runtime_ours_over_mujocos_stages_shows_its_passes(book_ext, tmp_path):
     """The last column of a chain case (our MuJoCo engine over MuJoCo's stages alone) has the
     range of its passes from the JSON, as the speedups do."""
-    path = tmp_path / "basilisk_runtime.csv"
-    path.write_text("Case,BSM (ours) [s],Basilisk spacecraft [s],MuJoCo (ours) [s],Basilisk MJScene [s],"
-                    "Speedup BSM (Basilisk/ours),Speedup MuJoCo (MJScene/ours),Basilisk NDOF [s],"
-                    "Speedup BSM (NDOF/ours),MuJoCo (ours)/MuJoCo stages alone\n"
-                    "scenarioCompareFlexPanels N=16,0.0093,0.2400,0.0247,0.0640,25.81,2.59,0.3300,35.48,1.003\n")
-    (tmp_path / "basilisk_runtime.json").write_text(json.dumps({"cases": {"scenarioCompareFlexPanels N=16": {
-        "mujoco_over_stages_trials": [0.902, 1.0031, 1.227]}}}))
+    columns = BENCH_COLUMNS + ",Basilisk NDOF [s],Speedup BSM (NDOF/ours),MuJoCo (ours)/MuJoCo stages alone"
+    path = _bench_files(tmp_path, columns,
+                        ["scenarioCompareFlexPanels N=16,0.0093,0.2400,0.0247,0.0640,25.81,2.59,0.3300,35.48,1.003"],
+                        {"scenarioCompareFlexPanels N=16": {"mujoco_over_stages_trials": [0.902, 1.0031, 1.227]}})
     header, rows = book_ext.runtime_rows(path)
     assert header[-1] == "MuJoCo (ours)/MuJoCo stages alone"
     assert rows[0][-1] == "1.00 (0.902–1.23)"
