@@ -579,20 +579,29 @@ def run_task(spec: dict[str, Any]) -> dict[str, Any]:
         out.update(status="diverged", message="non-finite final state", task_wall_s=time.perf_counter() - start)
         return out
     walls = [tr.runtime_s for tr in trajectories]
-    counts = trajectories[0].extras.get("step_counts")
-    n = planned.n_steps
-    stages = tableau_of(config.scheme).stages
-    uncounted = counts is None and config.adaptive  # Basilisk's adaptive integrators expose no counts
+    evaluations, accepted, rejected = work_counts(trajectories[0], planned.n_steps, config.scheme)
     out.update(
         sigma_BN=[float(v) for v in sigma], r_BN_N=[float(v) for v in r], wall_s=statistics.median(walls),
         wall_trials_s=walls, return_wait_trials_s=[float(tr.extras.get("return_wait_s", 0.0)) for tr in trajectories],
-        rhs_evaluations=None if uncounted else counts.rhs_evaluations if counts else stages * n,
-        accepted=None if uncounted else counts.accepted if counts else n,
-        rejected=None if uncounted else counts.rejected if counts else 0,
+        rhs_evaluations=evaluations, accepted=accepted, rejected=rejected,
         trials_identical=all(np.array_equal(s, sigma) and np.array_equal(q, r) for s, q in final),
         task_wall_s=time.perf_counter() - start,
     )
     return out
+
+
+def work_counts(trajectory, n_steps: int, scheme: str) -> tuple[int | None, int | None, int | None]:
+    """``(rhs evaluations, accepted steps, rejected steps)`` of one run of ``n_steps`` (macro)
+    steps under ``scheme``: an adaptive loop's own counts, stages x steps for a fixed scheme,
+    and ``None`` thrice for an adaptive run without counts (Basilisk's adaptive integrators
+    expose none)."""
+    counts = trajectory.extras.get("step_counts")
+    if counts is not None:
+        return counts.rhs_evaluations, counts.accepted, counts.rejected
+    tableau = tableau_of(scheme)
+    if tableau.adaptive:
+        return None, None, None
+    return tableau.stages * n_steps, n_steps, 0
 
 
 #: the two sides of a side-by-side task: Basilisk's engine (the spec's ``engine``) and ours (its ``ours``)
@@ -668,10 +677,8 @@ def run_side_by_side_task(spec: dict[str, Any]) -> dict[str, Any]:
                     f"{prefix}sigma_BN": [float(v) for v in sigma],
                     f"{prefix}trials_identical": all(np.array_equal(f, sigma) for f in finals[side])})
     if counted is not None:
-        counts = counted.extras.get("step_counts")
-        n = planned["ours"].n_steps
-        out["rhs_evaluations"] = counts.rhs_evaluations if counts else tableau_of(spec["scheme"]).stages * n
-        out["trial_steps"] = counts.accepted + counts.rejected if counts else n
+        evaluations, accepted, rejected = work_counts(counted, planned["ours"].n_steps, spec["scheme"])
+        out["rhs_evaluations"], out["trial_steps"] = evaluations, accepted + rejected
     out["task_wall_s"] = time.perf_counter() - start
     return out
 
@@ -1031,11 +1038,11 @@ def side_by_side(study: Study, p: dict[str, Any], rows: list[dict[str, Any]], re
                  "rhs_evaluations": res.get("rhs_evaluations"), "trial_steps": res.get("trial_steps"),
                  "basilisk_us_per_evaluation": None, "ours_us_per_evaluation": None,
                  "final_attitude_difference_rad": None}
-        if timed and entry["rhs_evaluations"]:
-            entry["basilisk_us_per_evaluation"] = res["wall_s"] / entry["rhs_evaluations"] * 1e6
-            entry["ours_us_per_evaluation"] = res["ours_wall_s"] / entry["rhs_evaluations"] * 1e6
         if timed:
             entry["meets_target"] = entry["speedup"] >= entry["target"]
+            if entry["rhs_evaluations"]:
+                entry["basilisk_us_per_evaluation"] = res["wall_s"] / entry["rhs_evaluations"] * 1e6
+                entry["ours_us_per_evaluation"] = res["ours_wall_s"] / entry["rhs_evaluations"] * 1e6
             if ours is not None:
                 ours.update(basilisk_engine=res["engine"], basilisk_wall_s=entry["basilisk_wall_s"],
                             speedup_vs_basilisk=entry["speedup"])
