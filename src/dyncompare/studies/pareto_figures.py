@@ -462,7 +462,7 @@ def side_by_side_table(summary: dict[str, Any]) -> str:
 
     b = summary.get("basilisk_side_by_side")
     if not b or not b["included"]:
-        return f"Basilisk's engines were not timed: {b['reason'] if b else 'no side-by-side block'}."
+        return _not_timed(b)
     rows = []
     for e in b["rows"]:
         diff = e["final_attitude_difference_rad"]
@@ -496,6 +496,11 @@ def side_by_side_table(summary: dict[str, Any]) -> str:
     return table + "\n\n" + "\n".join(lines)
 
 
+def _not_timed(block: dict[str, Any] | None) -> str:
+    """What a side-by-side table says when Basilisk's engines were not timed."""
+    return f"Basilisk's engines were not timed: {block['reason'] if block else 'no side-by-side block'}."
+
+
 def per_scheme_table(summary: dict[str, Any]) -> str:
     """Per engine and scheme of the side by side: the configurations timed, the median speedup,
     and the median cost of one derivative evaluation on each side (its wall time over the
@@ -505,7 +510,7 @@ def per_scheme_table(summary: dict[str, Any]) -> str:
 
     b = summary.get("basilisk_side_by_side")
     if not b or not b["included"]:
-        return f"Basilisk's engines were not timed: {b['reason'] if b else 'no side-by-side block'}."
+        return _not_timed(b)
     rows = []
     for engine, s in b["per_engine"].items():
         for scheme, agg in s.get("per_scheme", {}).items():
